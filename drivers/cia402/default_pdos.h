@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "drivers/canopen/bus_load.h"
 #include "drivers/canopen/cob_id.h"
 #include "drivers/canopen/object_dictionary.h"
 #include "drivers/canopen/pdo.h"
@@ -86,6 +87,8 @@ static_assert(kTpdo2Mapping.bit_length() == canopen::kPdoMaxBits);
 
 // Every SYNC: RPDO1 takes effect at it, TPDO1/TPDO2 are sampled and sent after it.
 inline constexpr std::uint8_t kTransmissionEverySync = canopen::kPdoSynchronousCyclicMin;
+// TPDO2: synchronous, every Nth SYNC (transmission type N).
+inline constexpr std::uint8_t kTpdo2EveryNthSync = canopen::kDefaultTpdo2EveryN;  // 5
 
 // Pre-defined connection set COB-IDs. TPDOs do not answer RTRs (CiA AN 802 advises against RTR;
 // EPOS4 does not support it for PDOs).
@@ -98,7 +101,7 @@ constexpr canopen::PdoCommunication tpdo1_communication(canopen::NodeId node) {
 }
 constexpr canopen::PdoCommunication tpdo2_communication(canopen::NodeId node) {
   return {.cob_id = {.can_id = canopen::kCobIdTpdo2Base + node.value(), .rtr_allowed = false},
-          .transmission_type = kTransmissionEverySync};
+          .transmission_type = kTpdo2EveryNthSync};
 }
 
 // The SDO writes that configure a drive's PDOs, in order: RPDO1, TPDO1, TPDO2 by the CiA 301

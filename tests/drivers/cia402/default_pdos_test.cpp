@@ -88,6 +88,7 @@ TEST(PdoDefaults, CommunicationParameters) {
   EXPECT_EQ(d::tpdo1_communication(3).cob_id.to_u32(), 0x40000183u);
   EXPECT_EQ(d::tpdo2_communication(3).cob_id.to_u32(), 0x40000283u);
   EXPECT_EQ(d::tpdo1_communication(3).transmission_type, 1);
+  EXPECT_EQ(d::tpdo2_communication(3).transmission_type, 5);  // every 5th SYNC, as bus_load's default
   EXPECT_TRUE(is_synchronous(d::rpdo1_communication(1).transmission_type));
 }
 

@@ -1,0 +1,183 @@
+#!/usr/bin/env python3
+"""Writes scenarios/acceptance_gait.yaml: a treadmill gait whose stance is kinematically consistent.
+
+    python3 scenarios/generators/acceptance_gait.py > scenarios/acceptance_gait.yaml
+    python3 scenarios/generators/acceptance_gait.py --cycle-s 1.6 --load-kg 10 --cycles 3
+
+Why generated: on a hip-motion bench over a treadmill the foot in stance is held by the belt. A gait
+drawn from textbook angle curves moves the foot at a speed that is not the belt's, so the position
+controlled joints fight the ground through friction (tens of N at the sole, a lever of ~0.9 m to the
+knee), and the DCX 35 L drives (~22 N m at the knee when driving) saturate and trip their
+following-error window. So the stance here is solved, not drawn:
+
+  - the knee follows a smooth periodic spline through a few anchors (3 deg at heel strike, ~10 deg of
+    stance flexion, 45 deg in swing);
+  - foot pitch: 20 deg toe-up at heel strike, rolled flat over the first 10 % of the cycle (heel
+    rocker), flat to 45 %;
+  - the thigh angle at each instant of stance is solved so that the heel moves backward at exactly the
+    belt speed (heel at +0.30 m at heel strike, -0.25 m at 45 %: that fixes the belt speed);
+  - ankle_pf = thigh - knee - pitch, and the hip height y_m puts the sole on the ground;
+  - the foot leaves the ground flat at 45 % (the weight comes off between 35 and 45 %); the swing
+    joins the end of stance to its start by cubic Hermite segments that match slopes, with a bump in
+    y_m for toe clearance and the ankle dorsiflexed by up to 8 deg;
+  - ankle_ie is held at 0 in stance (an inversion move under load scrubs the sole sideways) and makes
+    a 3 deg excursion in swing.
+Every path is then sampled every 2.5 % of the cycle as via-points of the scenario's periodic spline.
+
+Checked (re-run both after a change): `legbench plant` on the result (all drives PASS), and the
+emulator's drive physics with CSP + Newton-Euler feed-forward over 3 cycles (no fault; the largest
+following error 0.10 / 0.08 / 0.006 deg; the current limit is touched for a few ms at heel strike).
+"""
+import argparse
+import sys
+from math import cos, degrees, pi, radians, sin
+
+from leg_kinematics_2d import SPHERE_RADIUS_M, contact_sphere_centres
+
+GROUND_Y_M = -0.946
+HEEL_AT_STRIKE_X_M = 0.30
+HEEL_AT_LIFT_X_M = -0.25
+FOOT_FLAT_FROM = 0.10   # cycle fractions
+LIFT_AT = 0.45
+SAMPLES = 200           # solver resolution per cycle
+VIA_POINT_EVERY = 5     # samples: every 2.5 % of the cycle
+
+
+def periodic_spline(xs, ys, period):
+    """The C2 periodic cubic spline through (xs, ys), as the scenario loader builds it."""
+    n = len(xs)
+    h = [((xs[(i + 1) % n] - xs[i]) % period) or period for i in range(n)]
+    rows = []
+    for i in range(n):
+        row = [0.0] * (n + 1)
+        im = (i - 1) % n
+        row[im] += h[im]
+        row[i] += 2 * (h[im] + h[i])
+        row[(i + 1) % n] += h[i]
+        row[n] = 6 * ((ys[(i + 1) % n] - ys[i]) / h[i] - (ys[i] - ys[im]) / h[im])
+        rows.append(row)
+    for c in range(n):  # Gauss-Jordan with partial pivoting (n is tiny)
+        pivot = max(range(c, n), key=lambda r: abs(rows[r][c]))
+        rows[c], rows[pivot] = rows[pivot], rows[c]
+        for r in range(n):
+            if r != c and rows[r][c] != 0:
+                f = rows[r][c] / rows[c][c]
+                rows[r] = [a - f * b for a, b in zip(rows[r], rows[c])]
+    m = [rows[i][n] / rows[i][i] for i in range(n)]
+
+    def value(x):
+        x %= period
+        i = max(j for j in range(n) if xs[j] <= x)
+        j = (i + 1) % n
+        t, hi = x - xs[i], h[i]
+        return (m[i] * (hi - t) ** 3 / (6 * hi) + m[j] * t ** 3 / (6 * hi) +
+                (ys[i] / hi - m[i] * hi / 6) * (hi - t) + (ys[j] / hi - m[j] * hi / 6) * t)
+    return value
+
+
+KNEE_DEG = periodic_spline([0, 0.12, 0.45, 0.60, 0.72, 0.86], [3, 9, 5, 20, 45, 20], 1.0)
+
+
+def foot_pitch_deg(phase):
+    if phase <= FOOT_FLAT_FROM:  # heel rocker: 20 deg toe-up rolled flat, cosine-eased
+        return 20 * (1 - (1 - cos(pi * phase / FOOT_FLAT_FROM)) / 2)
+    return 0.0
+
+
+def hermite(p0, v0, p1, v1, u, length):
+    return ((2 * u ** 3 - 3 * u ** 2 + 1) * p0 + (u ** 3 - 2 * u ** 2 + u) * length * v0 +
+            (-2 * u ** 3 + 3 * u ** 2) * p1 + (u ** 3 - u ** 2) * length * v1)
+
+
+def solve_thigh_rad(phase, heel_x_m):
+    """The thigh angle that puts the heel sphere at heel_x_m (the heel moves forward with the thigh)."""
+    knee, pitch = radians(KNEE_DEG(phase)), radians(foot_pitch_deg(phase))
+    lo, hi = radians(-30), radians(40)
+    for _ in range(80):
+        mid = (lo + hi) / 2
+        heel, _ = contact_sphere_centres(mid, knee, mid - knee - pitch)
+        if heel[0] > heel_x_m:
+            hi = mid
+        else:
+            lo = mid
+    return (lo + hi) / 2
+
+
+def build(cycle_s):
+    belt_mps = (HEEL_AT_STRIKE_X_M - HEEL_AT_LIFT_X_M) / (LIFT_AT * cycle_s)
+    lift = int(LIFT_AT * SAMPLES)
+    stance = []  # (thigh_deg, ankle_pf_deg, hip_y_m) at samples 0..lift
+    for i in range(lift + 1):
+        phase = i / SAMPLES
+        thigh = solve_thigh_rad(phase, HEEL_AT_STRIKE_X_M - belt_mps * phase * cycle_s)
+        knee = radians(KNEE_DEG(phase))
+        ankle_pf = thigh - knee - radians(foot_pitch_deg(phase))
+        heel, toe = contact_sphere_centres(thigh, knee, ankle_pf)
+        sole_y = min(heel[1], toe[1]) - SPHERE_RADIUS_M
+        stance.append((degrees(thigh), degrees(ankle_pf), GROUND_Y_M - sole_y))
+
+    def slope(column, i):  # per cycle fraction
+        return (stance[i][column] - stance[i - 1][column]) * SAMPLES
+
+    def swing(column, phase, bump):
+        u = (phase - LIFT_AT) / (1 - LIFT_AT)
+        value = hermite(stance[lift][column], slope(column, lift), stance[0][column], slope(column, 1),
+                        u, 1 - LIFT_AT) + bump * sin(pi * u) ** 2
+        if column == 2:  # hip height: keep ~7 mm of clearance through terminal swing
+            value += 0.02 * sin(pi * u) ** 0.5 * u ** 3
+        return value
+
+    samples = []  # (t_s, knee_deg, thigh_deg, ankle_pf_deg, hip_y_m)
+    for i in range(SAMPLES):
+        phase = i / SAMPLES
+        if i <= lift:
+            thigh, ankle_pf, hip_y = stance[i]
+        else:
+            thigh, ankle_pf, hip_y = swing(0, phase, 0.0), swing(1, phase, -8.0), swing(2, phase, 0.14)
+        samples.append((phase * cycle_s, KNEE_DEG(phase), thigh, ankle_pf, hip_y))
+    return samples, belt_mps
+
+
+def via_points(samples, column, cycle_s):
+    pairs = [(s[0], s[column]) for s in samples[::VIA_POINT_EVERY]] + [(cycle_s, samples[0][column])]
+    return "[" + ", ".join("[%.4g, %.4g]" % pair for pair in pairs) + "]"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--cycle-s", type=float, default=1.8)
+    parser.add_argument("--load-kg", type=float, default=5.0)
+    parser.add_argument("--cycles", type=int, default=5)
+    args = parser.parse_args()
+    T = args.cycle_s
+    samples, belt_mps = build(T)
+    sys.stdout.write(f"""# The acceptance gait: a treadmill walk on a hip-motion bench, stance on heel and toe, {args.load_kg:g} kg of
+# the bench's load on the leg in stance. GENERATED by scenarios/generators/acceptance_gait.py (its header says
+# how the stance is solved so that the foot moves with the belt); edit the generator, not this file:
+#   python3 scenarios/generators/acceptance_gait.py > scenarios/acceptance_gait.yaml
+# Run: ./legbench plant scenarios/acceptance_gait.yaml --plot out/acceptance_gait.png
+name: acceptance_gait
+cycle_s: {T:g}
+cycles: {args.cycles}
+sample_period_s: 0.001
+trajectory:
+  mode: periodic_spline
+  joints:
+    knee:     {via_points(samples, 1, T)}
+    ankle_pf: {via_points(samples, 3, T)}
+    ankle_ie: [[0, 0], [{0.55 * T:.4g}, 0], [{0.75 * T:.4g}, 3], [{0.95 * T:.4g}, 0], [{T:g}, 0]]
+hip:
+  mode: loaded
+  load_mass_kg: {args.load_kg:g}
+  x_m:       [[0, 0], [{T:g}, 0]]
+  y_m:       {{mode: periodic_spline, points: {via_points(samples, 4, T)}}}
+  thigh_deg: {{mode: periodic_spline, points: {via_points(samples, 2, T)}}}
+  weight_fraction: [[0, 0], [{0.08 * T:.4g}, 1], [{0.35 * T:.4g}, 1], [{LIFT_AT * T:.4g}, 0], [{T:g}, 0]]
+contact:
+  ground_y_m: {GROUND_Y_M}
+  treadmill_speed_mps: {belt_mps:.4f}
+""")
+
+
+if __name__ == "__main__":
+    main()

@@ -224,6 +224,53 @@ ContactScenario parse_contact(const std::string& file, const YAML::Node& node) {
   return out;
 }
 
+// A number for every joint, or a map with a value per joint (all three).
+std::array<double, plant::kJointCount> parse_per_joint(const YamlMap& parent, std::string_view key, double scale,
+                                                        double minimum, const std::string& unit) {
+  std::array<double, plant::kJointCount> out{};
+  const YAML::Node node = parent.get(key);
+  const auto checked = [&](const YamlMap& map, std::string_view name, double value) {
+    if (!(value > minimum)) map.fail(name, "must be > " + number_text(minimum) + " " + unit + " (got " + number_text(value) + ")");
+    return value * scale;
+  };
+  if (node.IsMap()) {
+    const YamlMap joints(parent.file(), node, parent.path(key),
+                         {plant::kJointNames[0], plant::kJointNames[1], plant::kJointNames[2]});
+    for (int j = 0; j < plant::kJointCount; ++j) {
+      joints.require(plant::kJointNames[j]);
+      out[j] = checked(joints, plant::kJointNames[j], joints.number(plant::kJointNames[j]));
+    }
+    return out;
+  }
+  const double value = checked(parent, key, parent.number(key));
+  out.fill(value);
+  return out;
+}
+
+AcceptanceLimits parse_acceptance(const std::string& file, const YAML::Node& node) {
+  const YamlMap acceptance(file, node, "acceptance",
+                           {"following_error_max_deg", "current_max_A", "overruns_max", "wakeup_latency_p999_max_us",
+                            "telemetry_loss_max"});
+  AcceptanceLimits out;
+  if (acceptance.has("following_error_max_deg")) {
+    out.following_error_max_rad = parse_per_joint(acceptance, "following_error_max_deg", kDegToRad, 0.0, "deg");
+  }
+  if (acceptance.has("current_max_A")) out.current_max_A = parse_per_joint(acceptance, "current_max_A", 1.0, 0.0, "A");
+  const auto count = [&](std::string_view key, long long& target) {
+    if (!acceptance.has(key)) return;
+    const long long value = to_integer(file, acceptance.get(key), acceptance.path(key));
+    if (value < 0) acceptance.fail(key, "must be an integer >= 0 (got " + std::to_string(value) + ")");
+    target = value;
+  };
+  count("overruns_max", out.overruns_max);
+  count("telemetry_loss_max", out.telemetry_loss_max);
+  if (const auto latency_us = acceptance.optional_number("wakeup_latency_p999_max_us")) {
+    if (!(*latency_us > 0.0)) acceptance.fail("wakeup_latency_p999_max_us", "must be > 0 us");
+    out.wakeup_latency_p999_max_s = *latency_us * 1e-6;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::size_t Scenario::sample_count() const {
@@ -256,7 +303,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& display
   const std::string& file = display_name;
   const YAML::Node document = parse_yaml(yaml_text, file);
   const YamlMap root(file, document, "",
-                     {"name", "cycle_s", "cycles", "sample_period_s", "trajectory", "hip", "contact", "parameters"});
+                     {"name", "cycle_s", "cycles", "sample_period_s", "trajectory", "hip", "contact", "parameters",
+                      "acceptance"});
 
   const double cycle_s = root.number("cycle_s");
   if (!(cycle_s > 0.0)) root.fail("cycle_s", "must be > 0 s (got " + number_text(cycle_s) + ")");
@@ -291,6 +339,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& display
   scenario.trajectory_mode = mode;
   if (root.has("hip")) scenario.hip = parse_hip(file, root.get("hip"), mode, cycle_s);
   if (root.has("contact")) scenario.contact = parse_contact(file, root.get("contact"));
+  if (root.has("acceptance")) scenario.acceptance = parse_acceptance(file, root.get("acceptance"));
   if (root.has("parameters")) {
     const LegParameterOverrides overrides =
         apply_leg_parameters(file, root.get("parameters"), "parameters", drives, scenario.parameters);

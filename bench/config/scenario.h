@@ -31,12 +31,19 @@
 //     treadmill_speed_mps: 0      # optional, >= 0: the belt moves backward (world -X) at this speed
 //   parameters:                   # optional overrides of the leg model (bench/config/leg_parameters_yaml.h)
 //     masses_kg: [1.74, 1.34, 1.34]
+//   acceptance:                   # optional: the limits `legbench run` judges the run by (defaults shown)
+//     following_error_max_deg: 1.0   # a number for all joints, or {knee: 1, ankle_pf: 1, ankle_ie: 0.5}
+//     current_max_A: 8.0             # optional: peak motor current per joint (number or per-joint map)
+//     overruns_max: 0                # real-time loop cycles that overran their period
+//     wakeup_latency_p999_max_us: 500   # real-time runs only (lockstep runs have no wake-up latency)
+//     telemetry_loss_max: 0          # samples the DDS ring could not take
 //
 // Errors: ConfigError "FILE:LINE:COL: key.path: message" (bench/config/yaml_location.h).
 
 #include <array>
 #include <cstddef>
 #include <filesystem>
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -80,6 +87,19 @@ struct ContactScenario {
   double treadmill_speed_mps = 0.0;
 };
 
+// The acceptance limits of a run (SI). Absent optionals are not checked.
+struct AcceptanceLimits {
+  std::array<double, plant::kJointCount> following_error_max_rad{kDefaultFollowingErrorMaxRad,
+                                                                 kDefaultFollowingErrorMaxRad,
+                                                                 kDefaultFollowingErrorMaxRad};
+  std::optional<std::array<double, plant::kJointCount>> current_max_A;
+  long long overruns_max = 0;
+  double wakeup_latency_p999_max_s = 500e-6;
+  long long telemetry_loss_max = 0;
+
+  static constexpr double kDefaultFollowingErrorMaxRad = 1.0 * std::numbers::pi / 180.0;  // 1 deg
+};
+
 struct Scenario {
   explicit Scenario(plant::JointTrajectory joint_trajectory) : joints(std::move(joint_trajectory)) {}
 
@@ -95,6 +115,7 @@ struct Scenario {
   std::optional<ContactScenario> contact;  // absent: no ground
   plant::LegParameters parameters;         // defaults with the scenario's overrides applied
   bool reflected_inertia = false;          // parameters.reflected_inertia: true (values from drives.yaml)
+  AcceptanceLimits acceptance;
 
   double duration_s() const { return cycles * cycle_s; }
   // Samples at t = k sample_period_s, k = 0 .. round(duration / period): both ends included.

@@ -176,6 +176,11 @@ hip:
 contact:
   ground_y_m: {GROUND_Y_M}
   treadmill_speed_mps: {belt_mps:.4f}
+acceptance:                     # what `legbench run` judges the run by
+  following_error_max_deg: {{knee: 0.5, ankle_pf: 0.5, ankle_ie: 0.25}}   # emulated: 0.10 / 0.08 / 0.006
+  overruns_max: 0
+  wakeup_latency_p999_max_us: 500
+  telemetry_loss_max: 0
 """)
 
 

@@ -223,6 +223,39 @@ TEST(ScenarioErrors, ContactAndParameterRanges) {
                                "drives.yaml) or reflected_inertia_kgm2, not both");
 }
 
+TEST(ScenarioErrors, AcceptanceLimits) {
+  TempFiles files;
+  const std::string a = files.write("a.yaml", kJoints + "acceptance:\n  following_error_max_deg: 0\n");
+  EXPECT_EQ(load_error(a), a + ":8:28: acceptance.following_error_max_deg: must be > 0 deg (got 0)");
+  const std::string b = files.write("b.yaml", kJoints + "acceptance:\n  following_error_max_deg: {knee: 1, ankle_pf: 1}\n");
+  EXPECT_EQ(load_error(b), b + ":8:28: acceptance.following_error_max_deg.ankle_ie: missing required key");
+  const std::string c = files.write("c.yaml", kJoints + "acceptance:\n  overruns_max: -1\n");
+  EXPECT_EQ(load_error(c), c + ":8:17: acceptance.overruns_max: must be an integer >= 0 (got -1)");
+  const std::string d = files.write("d.yaml", kJoints + "acceptance:\n  overrun_max: 1\n");
+  EXPECT_EQ(load_error(d), d + ":8:3: acceptance.overrun_max: unknown key 'overrun_max' (did you mean 'overruns_max'?)");
+}
+
+TEST(GoodScenario, AcceptanceLimitsInSiWithDefaults) {
+  TempFiles files;
+  const Scenario defaults = load_scenario(files.write("a.yaml", kJoints));
+  EXPECT_NEAR(defaults.acceptance.following_error_max_rad[2], 1.0 * kDeg, 1e-15);
+  EXPECT_FALSE(defaults.acceptance.current_max_A.has_value());
+  EXPECT_EQ(defaults.acceptance.overruns_max, 0);
+  EXPECT_EQ(defaults.acceptance.telemetry_loss_max, 0);
+  const Scenario set = load_scenario(files.write(
+      "b.yaml", kJoints + "acceptance:\n  following_error_max_deg: {knee: 2, ankle_pf: 1.5, ankle_ie: 0.5}\n"
+                          "  current_max_A: 6\n  overruns_max: 3\n  wakeup_latency_p999_max_us: 250\n"
+                          "  telemetry_loss_max: 1\n"));
+  EXPECT_NEAR(set.acceptance.following_error_max_rad[0], 2.0 * kDeg, 1e-15);
+  EXPECT_NEAR(set.acceptance.following_error_max_rad[1], 1.5 * kDeg, 1e-15);
+  EXPECT_NEAR(set.acceptance.following_error_max_rad[2], 0.5 * kDeg, 1e-15);
+  ASSERT_TRUE(set.acceptance.current_max_A.has_value());
+  EXPECT_EQ((*set.acceptance.current_max_A)[1], 6.0);
+  EXPECT_EQ(set.acceptance.overruns_max, 3);
+  EXPECT_DOUBLE_EQ(set.acceptance.wakeup_latency_p999_max_s, 250e-6);
+  EXPECT_EQ(set.acceptance.telemetry_loss_max, 1);
+}
+
 TEST(GoodScenario, SeedSwingParsesToSiValues) {
   const Scenario s = load_scenario(kSource + "/scenarios/seed_swing.yaml");
   EXPECT_EQ(s.name, "seed_swing");

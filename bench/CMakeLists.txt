@@ -1,7 +1,8 @@
 # The command line and (later) the daemon. Configuration files (scenarios, parameter files) are read
 # here, so that plant/ stays free of file formats.
 file(GLOB legbench_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/config/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/config/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp)
 list(FILTER legbench_bench_sources EXCLUDE REGEX "/main\\.cpp$")
 
 # The drive data file is compiled into the binary, so the CLI works from any directory.

@@ -27,6 +27,7 @@ endfunction()
 legbench_test_folder(support_tests support)
 legbench_test_folder(plant_tests plant legbench_plant)
 legbench_test_folder(bench_tests bench legbench_bench)
+legbench_test_folder(run_tests bench/run legbench_bench)
 if(TARGET legbench_can)
   legbench_test_folder(can_tests drivers/can legbench_can)
 

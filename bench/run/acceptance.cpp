@@ -1,0 +1,57 @@
+#include "bench/run/acceptance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace legbench::bench {
+
+using plant::kJointCount;
+using plant::kJointNames;
+
+void RunStatistics::add_tracking(const plant::JointVector& target_rad, const plant::JointVector& actual_rad) noexcept {
+  ++gait_cycles;
+  for (int j = 0; j < kJointCount; ++j) {
+    const double error = std::abs(target_rad[j] - actual_rad[j]);
+    // NaN counts as the worst error there is.
+    max_following_error_rad[j] = error == error ? std::max(max_following_error_rad[j], error) : INFINITY;
+  }
+}
+
+void RunStatistics::add_currents(const plant::JointVector& current_A) noexcept {
+  max_current_A = max_current_A.cwiseMax(current_A.cwiseAbs());
+}
+
+AcceptanceVerdict evaluate_acceptance(const config::AcceptanceLimits& limits, const RunStatistics& s,
+                                      const RunFacts& facts) {
+  constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+  AcceptanceVerdict verdict;
+  auto& checks = verdict.checks;
+  const double planned = static_cast<double>(facts.planned_gait_cycles);
+  const double completed = facts.safe_stopped || planned == 0.0 ? 0.0 : std::min(1.0, static_cast<double>(s.gait_cycles) / planned);
+  checks.push_back({"completed", facts.safe_stopped ? 0.0 : completed, 1.0, "fraction", !facts.safe_stopped && completed >= 1.0});
+  for (int j = 0; j < kJointCount; ++j) {
+    const double measured = s.max_following_error_rad[j] * kRadToDeg;
+    const double limit = limits.following_error_max_rad[j] * kRadToDeg;
+    checks.push_back({std::string("following_error_") + kJointNames[j], measured, limit, "deg", measured <= limit});
+  }
+  if (limits.current_max_A) {
+    for (int j = 0; j < kJointCount; ++j) {
+      checks.push_back({std::string("current_") + kJointNames[j], s.max_current_A[j], (*limits.current_max_A)[j], "A",
+                        s.max_current_A[j] <= (*limits.current_max_A)[j]});
+    }
+  }
+  checks.push_back({"faults", static_cast<double>(s.faults), 0.0, "count", s.faults == 0});
+  checks.push_back({"overruns", static_cast<double>(s.overruns), static_cast<double>(limits.overruns_max), "count",
+                    s.overruns <= static_cast<std::uint64_t>(limits.overruns_max)});
+  if (facts.real_time) {
+    checks.push_back({"wakeup_latency_p999", s.wakeup_latency_p999_s * 1e6, limits.wakeup_latency_p999_max_s * 1e6, "us",
+                      s.wakeup_latency_p999_s <= limits.wakeup_latency_p999_max_s});
+  }
+  checks.push_back({"telemetry_loss", static_cast<double>(s.telemetry_loss), static_cast<double>(limits.telemetry_loss_max),
+                    "count", s.telemetry_loss <= static_cast<std::uint64_t>(limits.telemetry_loss_max)});
+  verdict.passed = std::all_of(checks.begin(), checks.end(), [](const AcceptanceCheck& c) { return c.passed; });
+  return verdict;
+}
+
+}  // namespace legbench::bench

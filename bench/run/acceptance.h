@@ -1,0 +1,60 @@
+#pragma once
+// The verdict of a run: each acceptance check (name, measured, limit, unit, passed), from statistics
+// the loop accumulates every cycle (RunStatistics::add: no allocation) and the limits of the scenario
+// (config::AcceptanceLimits). The run passes when every check passes; a run that ended in a safe stop
+// fails the "completed" check whatever else it measured.
+//
+// Checks:
+//   completed                     gait cycles run / planned (1 = all)
+//   following_error_<joint>       max |target - actual| over the gait phase, deg (limit from the scenario)
+//   current_<joint>               max |motor current|, A (only when the scenario sets current_max_A)
+//   faults                        EMCY errors and drive faults seen (limit 0)
+//   overruns                      loop cycles that overran (real time; lockstep: always 0)
+//   wakeup_latency_p999           us (real-time runs only)
+//   telemetry_loss                samples the DDS ring dropped
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bench/config/scenario.h"
+#include "plant/leg_parameters.h"
+
+namespace legbench::bench {
+
+struct RunStatistics {
+  plant::JointVector max_following_error_rad = plant::JointVector::Zero();
+  plant::JointVector max_current_A = plant::JointVector::Zero();
+  std::uint64_t gait_cycles = 0;    // loop cycles in the gait phase
+  std::uint64_t faults = 0;         // EMCY errors + drive faults
+  std::uint64_t overruns = 0;
+  std::uint64_t telemetry_loss = 0;
+  double wakeup_latency_p999_s = 0.0;
+
+  void add_tracking(const plant::JointVector& target_rad, const plant::JointVector& actual_rad) noexcept;
+  void add_currents(const plant::JointVector& current_A) noexcept;
+};
+
+struct AcceptanceCheck {
+  std::string name;
+  double measured = 0.0;
+  double limit = 0.0;
+  std::string unit;
+  bool passed = false;
+};
+
+struct AcceptanceVerdict {
+  bool passed = false;
+  std::vector<AcceptanceCheck> checks;
+};
+
+struct RunFacts {
+  std::uint64_t planned_gait_cycles = 0;
+  bool safe_stopped = false;
+  bool real_time = false;  // lockstep runs have no wake-up latency to judge
+};
+
+AcceptanceVerdict evaluate_acceptance(const config::AcceptanceLimits& limits, const RunStatistics& statistics,
+                                      const RunFacts& facts);
+
+}  // namespace legbench::bench

@@ -1,0 +1,61 @@
+// The verdict: each check against its limit; a safe-stopped run fails whatever it measured.
+#include "bench/run/acceptance.h"
+
+#include <algorithm>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using namespace legbench::bench;
+using legbench::config::AcceptanceLimits;
+using legbench::plant::JointVector;
+
+const AcceptanceCheck& check(const AcceptanceVerdict& v, const std::string& name) {
+  const auto it = std::find_if(v.checks.begin(), v.checks.end(), [&](const AcceptanceCheck& c) { return c.name == name; });
+  EXPECT_NE(it, v.checks.end()) << name;
+  return *it;
+}
+
+TEST(Acceptance, AGoodRunPassesEveryCheck) {
+  RunStatistics s;
+  for (int k = 0; k < 100; ++k) s.add_tracking(JointVector(0.1, 0.0, 0.0), JointVector(0.1 + 1e-3, 0.0, -2e-4));
+  s.add_currents(JointVector(-3.0, 1.0, 0.1));
+  const AcceptanceVerdict v = evaluate_acceptance(AcceptanceLimits{}, s, {.planned_gait_cycles = 100});
+  EXPECT_TRUE(v.passed);
+  EXPECT_NEAR(check(v, "following_error_knee").measured, 1e-3 * 180.0 / std::numbers::pi, 1e-9);
+  EXPECT_NEAR(check(v, "following_error_knee").limit, 1.0, 1e-12);
+  EXPECT_EQ(check(v, "completed").measured, 1.0);
+  EXPECT_TRUE(std::none_of(v.checks.begin(), v.checks.end(), [](const AcceptanceCheck& c) { return c.name == "wakeup_latency_p999"; }));
+}
+
+TEST(Acceptance, EachLimitCanFailTheRun) {
+  AcceptanceLimits limits;
+  limits.current_max_A = std::array<double, 3>{2.0, 2.0, 2.0};
+  RunStatistics s;
+  s.add_tracking(JointVector::Zero(), JointVector(0.0, 0.03, 0.0));  // 1.7 deg at ankle_pf
+  s.add_currents(JointVector(2.5, 0.0, 0.0));
+  s.faults = 1;
+  s.overruns = 2;
+  s.telemetry_loss = 3;
+  s.wakeup_latency_p999_s = 600e-6;
+  const AcceptanceVerdict v = evaluate_acceptance(limits, s, {.planned_gait_cycles = 1, .real_time = true});
+  EXPECT_FALSE(v.passed);
+  for (const char* failing : {"following_error_ankle_pf", "current_knee", "faults", "overruns", "telemetry_loss",
+                              "wakeup_latency_p999"}) {
+    EXPECT_FALSE(check(v, failing).passed) << failing;
+  }
+  EXPECT_TRUE(check(v, "following_error_knee").passed);
+  EXPECT_TRUE(check(v, "completed").passed);
+}
+
+TEST(Acceptance, ASafeStopFailsTheRun) {
+  RunStatistics s;
+  s.add_tracking(JointVector::Zero(), JointVector::Zero());
+  const AcceptanceVerdict v = evaluate_acceptance(AcceptanceLimits{}, s, {.planned_gait_cycles = 1, .safe_stopped = true});
+  EXPECT_FALSE(v.passed);
+  EXPECT_FALSE(check(v, "completed").passed);
+}
+
+}  // namespace

@@ -1,0 +1,120 @@
+#include "bench/config/bench_config.h"
+
+#include <numbers>
+#include <set>
+
+#include "bench/config/drive_data.h"
+#include "bench/config/yaml_location.h"
+#include "plant/number_text.h"
+
+namespace legbench::config {
+
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr int kMinNodeId = 1;
+constexpr int kMaxNodeId = 127;
+
+int integer_in(const YamlMap& map, std::string_view key, long long min, long long max) {
+  const long long value = to_integer(map.file(), map.get(key), map.path(key));
+  if (value < min || value > max) {
+    map.fail(key, "must be an integer from " + std::to_string(min) + " to " + std::to_string(max) + " (got " +
+                      std::to_string(value) + ")");
+  }
+  return static_cast<int>(value);
+}
+
+double positive_deg(const YamlMap& map, std::string_view key, double current_rad) {
+  if (!map.has(key)) return current_rad;
+  const double value = map.number(key);
+  if (!(value > 0.0)) map.fail(key, "must be > 0 deg (got " + plant::number_text(value) + ")");
+  return value * kDegToRad;
+}
+
+void parse_limits(const YamlMap& limits, BenchLimits& out) {
+  out.following_error_stop_rad = positive_deg(limits, "following_error_stop_deg", out.following_error_stop_rad);
+  out.following_error_window_rad = positive_deg(limits, "following_error_window_deg", out.following_error_window_rad);
+  out.hard_margin_rad = positive_deg(limits, "hard_margin_deg", out.hard_margin_rad);
+  out.ramp_speed_radps = positive_deg(limits, "ramp_speed_deg_per_s", out.ramp_speed_radps);
+  if (limits.has("missing_tpdo_cycles")) out.missing_tpdo_cycles = integer_in(limits, "missing_tpdo_cycles", 1, 1000);
+  if (limits.has("overruns_in_a_row")) out.overruns_in_a_row = integer_in(limits, "overruns_in_a_row", 1, 100000);
+}
+
+}  // namespace
+
+BenchConfig default_bench_config() {
+  BenchConfig config;
+  config.drives = default_drive_data();
+  config.drives_source = kEmbeddedDriveDataName;
+  config.source = "(defaults)";
+  return config;
+}
+
+BenchConfig parse_bench_config(const std::string& yaml_text, const std::string& display_name,
+                               const std::filesystem::path& base_dir) {
+  const std::string& file = display_name;
+  const YAML::Node document = parse_yaml(yaml_text, file);
+  const YamlMap root(file, document, "",
+                     {"bench", "bus", "sync_period_ms", "nodes", "hip_node", "drives", "limits", "realtime",
+                      "lead_in_s"});
+  BenchConfig config = default_bench_config();
+  config.source = display_name;
+  if (root.has("bench")) {
+    config.bench = root.string("bench");
+    if (config.bench.empty()) root.fail("bench", "must not be empty");
+  }
+  if (root.has("bus")) {
+    config.bus = root.string("bus");
+    if (config.bus != kEmbeddedBus && config.bus.rfind("socketcan:", 0) != 0 && config.bus.rfind("virtual:", 0) != 0) {
+      root.fail("bus", "must be 'embedded', socketcan:IFACE or virtual:PATH (got '" + config.bus + "')");
+    }
+  }
+  if (root.has("sync_period_ms")) config.sync_period_ms = integer_in(root, "sync_period_ms", 1, 10);
+  if (root.has("nodes")) {
+    const YamlMap nodes(file, root.get("nodes"), "nodes", {plant::kJointNames[0], plant::kJointNames[1], plant::kJointNames[2]});
+    for (int j = 0; j < plant::kJointCount; ++j) {
+      nodes.require(plant::kJointNames[j]);
+      config.nodes[j] = integer_in(nodes, plant::kJointNames[j], kMinNodeId, kMaxNodeId);
+    }
+  }
+  if (root.has("hip_node")) config.hip_node = integer_in(root, "hip_node", kMinNodeId, kMaxNodeId);
+  const std::set<int> distinct{config.nodes[0], config.nodes[1], config.nodes[2], config.hip_node};
+  if (distinct.size() != 4) {
+    root.fail(root.has("nodes") ? "nodes" : "hip_node",
+              "node-ids must be distinct (knee " + std::to_string(config.nodes[0]) + ", ankle_pf " +
+                  std::to_string(config.nodes[1]) + ", ankle_ie " + std::to_string(config.nodes[2]) + ", hip " +
+                  std::to_string(config.hip_node) + ")");
+  }
+  if (root.has("drives")) {
+    const std::filesystem::path given = root.string("drives");
+    const std::filesystem::path path = given.is_absolute() ? given : base_dir / given;
+    config.drives = load_drive_data(path);
+    config.drives_source = path.string();
+  }
+  if (root.has("limits")) {
+    parse_limits(YamlMap(file, root.get("limits"), "limits",
+                         {"following_error_stop_deg", "following_error_window_deg", "hard_margin_deg",
+                          "ramp_speed_deg_per_s", "missing_tpdo_cycles", "overruns_in_a_row"}),
+                 config.limits);
+  }
+  if (root.has("realtime")) {
+    const YamlMap realtime(file, root.get("realtime"), "realtime", {"priority", "cpu", "lock_memory"});
+    if (realtime.has("priority")) config.realtime.priority = integer_in(realtime, "priority", 0, 99);
+    if (realtime.has("cpu")) config.realtime.cpu = integer_in(realtime, "cpu", -1, 1023);
+    if (const auto lock = realtime.optional_bool("lock_memory")) config.realtime.lock_memory = *lock;
+  }
+  if (root.has("lead_in_s")) {
+    config.lead_in_s = root.number("lead_in_s");
+    if (!(config.lead_in_s > 0.0 && config.lead_in_s <= 10.0)) {
+      root.fail("lead_in_s", "must be > 0 and at most 10 s (got " + plant::number_text(config.lead_in_s) + ")");
+    }
+  }
+  return config;
+}
+
+BenchConfig load_bench_config(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  return parse_bench_config(read_config_file(path, name), name, path.parent_path());
+}
+
+}  // namespace legbench::config

@@ -1,0 +1,80 @@
+#pragma once
+// What belongs to a bench rather than to a scenario: the bus, the drives' node-ids, the drive data, the
+// limits the supervisor enforces, real-time settings. `legbench run --config bench.yaml`; without a file
+// the defaults below run the embedded emulator on a virtual bus (a laptop or CI).
+//
+// Schema (every key optional; unknown keys are errors with a suggestion):
+//
+//   bench: lab-bench-1            # the bench's name in telemetry and reports (default: the host name)
+//   bus: socketcan:can0           # a bus URL (drivers/can/bus_url.h); default: embedded, i.e. the daemon
+//                                 # hosts a virtual hub and the drive emulator itself
+//   sync_period_ms: 2             # the SYNC (and loop) period, 1..10 ms, whole ms (60C2h is set from it)
+//   nodes: {knee: 1, ankle_pf: 2, ankle_ie: 3}   # CANopen node-ids 1..127, distinct
+//   hip_node: 4                   # the hip-motion robot's node (scenario time to follow), 1..127
+//   drives: drives.yaml           # drive, gear and encoder data (default: the built-in plant/params/drives.yaml);
+//                                 # relative to this file
+//   limits:
+//     following_error_stop_deg: 3       # supervisor: safe stop beyond this |target - actual|
+//     following_error_window_deg: 2     # the drives' own window (6065h), per joint at the joint
+//     hard_margin_deg: 3                # hard limits = the joint ranges widened by this
+//     ramp_speed_deg_per_s: 30          # the ramps to the start pose and back
+//     missing_tpdo_cycles: 3
+//     overruns_in_a_row: 5
+//   realtime:
+//     priority: 80                # SCHED_FIFO priority 1..99 (0 = do not ask for it)
+//     cpu: -1                     # pin the loop thread to this CPU (-1 = no affinity)
+//     lock_memory: true           # mlockall
+//   lead_in_s: 0.5                # the gait's warped start and stop (bench/run/time_warp.h)
+//
+// Errors: ConfigError "FILE:LINE:COL: key.path: message".
+
+#include <array>
+#include <filesystem>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include "plant/drive_parameters.h"
+#include "plant/leg_parameters.h"
+
+namespace legbench::config {
+
+inline constexpr const char* kEmbeddedBus = "embedded";
+
+struct BenchLimits {
+  double following_error_stop_rad = 3.0 * std::numbers::pi / 180.0;
+  double following_error_window_rad = 2.0 * std::numbers::pi / 180.0;
+  double hard_margin_rad = 3.0 * std::numbers::pi / 180.0;
+  double ramp_speed_radps = 30.0 * std::numbers::pi / 180.0;
+  int missing_tpdo_cycles = 3;
+  int overruns_in_a_row = 5;
+};
+
+struct RealtimeSettings {
+  int priority = 80;
+  int cpu = -1;
+  bool lock_memory = true;
+};
+
+struct BenchConfig {
+  std::string bench;  // empty: the host name
+  std::string bus = kEmbeddedBus;
+  int sync_period_ms = 2;
+  std::array<int, plant::kJointCount> nodes{1, 2, 3};
+  int hip_node = 4;
+  plant::DriveSet drives;
+  std::string drives_source;  // what the drive data was read from
+  BenchLimits limits;
+  RealtimeSettings realtime;
+  double lead_in_s = 0.5;
+  std::string source;  // the file, or "(defaults)"
+
+  bool embedded() const { return bus == kEmbeddedBus; }
+};
+
+BenchConfig default_bench_config();
+BenchConfig load_bench_config(const std::filesystem::path& path);
+BenchConfig parse_bench_config(const std::string& yaml_text, const std::string& display_name,
+                               const std::filesystem::path& base_dir);
+
+}  // namespace legbench::config

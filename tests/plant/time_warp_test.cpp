@@ -1,5 +1,5 @@
 // The gait's warped clock: rate 0 -> 1 -> 0, tau 0 -> D, continuous, and its derivatives consistent.
-#include "bench/run/time_warp.h"
+#include "plant/time_warp.h"
 
 #include <stdexcept>
 
@@ -7,8 +7,8 @@
 
 namespace {
 
-using legbench::bench::TimeWarp;
-using legbench::bench::WarpSample;
+using legbench::plant::TimeWarp;
+using legbench::plant::WarpSample;
 
 TEST(TimeWarp, StartsAndEndsAtRestAndCoversTheWholeScenario) {
   const TimeWarp warp(9.0, 0.5);

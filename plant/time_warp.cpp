@@ -1,16 +1,16 @@
-#include "bench/run/time_warp.h"
+#include "plant/time_warp.h"
 
 #include <string>
 
 #include "plant/number_text.h"
 
-namespace legbench::bench {
+namespace legbench::plant {
 
 TimeWarp::TimeWarp(double scenario_duration_s, double lead_s) : duration_s_(scenario_duration_s), lead_s_(lead_s) {
   if (!(lead_s > 0.0) || !(scenario_duration_s >= lead_s)) {
     throw std::invalid_argument("TimeWarp: the lead-in must be > 0 and at most the scenario's duration (lead " +
-                                plant::number_text(lead_s) + " s, duration " +
-                                plant::number_text(scenario_duration_s) + " s)");
+                                number_text(lead_s) + " s, duration " +
+                                number_text(scenario_duration_s) + " s)");
   }
 }
 
@@ -27,4 +27,4 @@ WarpSample TimeWarp::at(double t_s) const noexcept {
   return {D, 0.0, 0.0};
 }
 
-}  // namespace legbench::bench
+}  // namespace legbench::plant

@@ -17,7 +17,7 @@
 
 #include <stdexcept>
 
-namespace legbench::bench {
+namespace legbench::plant {
 
 struct WarpSample {
   double tau_s = 0.0;         // scenario time
@@ -40,4 +40,4 @@ class TimeWarp {
   double lead_s_;
 };
 
-}  // namespace legbench::bench
+}  // namespace legbench::plant

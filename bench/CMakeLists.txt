@@ -16,7 +16,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 
 add_library(legbench_bench STATIC ${legbench_bench_sources} ${drive_data_cpp})
 target_include_directories(legbench_bench PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(legbench_bench PUBLIC legbench_plant legbench_can yaml-cpp spdlog::spdlog CLI11::CLI11
+target_link_libraries(legbench_bench PUBLIC legbench_plant legbench_can legbench_cia402 yaml-cpp spdlog::spdlog CLI11::CLI11
                       nlohmann_json::nlohmann_json PRIVATE legbench_warnings)
 target_compile_definitions(legbench_bench PUBLIC LEGBENCH_VERSION="${PROJECT_VERSION}")
 

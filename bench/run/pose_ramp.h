@@ -7,15 +7,13 @@
 
 #include <array>
 
+#include "plant/joint_trajectory.h"
 #include "plant/leg_parameters.h"
 
 namespace legbench::bench {
 
-struct JointReference {
-  plant::JointVector q = plant::JointVector::Zero();
-  plant::JointVector qd = plant::JointVector::Zero();
-  plant::JointVector qdd = plant::JointVector::Zero();
-};
+// What the loop's targets are made of: angles, speeds and accelerations of the three joints.
+using JointReference = plant::JointTrajectorySample;
 
 class PoseRamp {
  public:

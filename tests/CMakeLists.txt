@@ -60,6 +60,10 @@ if(TARGET legbench_emulator)
   legbench_test_folder(emulator_tests drivers/emulator legbench_emulator)
 endif()
 
+if(TARGET legbench_hip)
+  legbench_test_folder(hip_tests drivers/hip legbench_hip)
+endif()
+
 legbench_test_folder(idl_tests idl legbench_idl)
 
 if(LEGBENCH_BENCHMARKS)

@@ -2,4 +2,4 @@
 file(GLOB legbench_hip_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(legbench_hip STATIC ${legbench_hip_sources})
 target_include_directories(legbench_hip PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(legbench_hip PUBLIC legbench_canopen legbench_plant PRIVATE legbench_warnings)
+target_link_libraries(legbench_hip PUBLIC legbench_canopen PRIVATE legbench_warnings)

@@ -13,6 +13,8 @@
 //
 // The drive emulator's hip follows it (plant::WarpedHipMotion); a real robot's controller would do the
 // same with its own trajectory. The objects are legbench's own, in the manufacturer area: 2100h:01-03.
+// (ScenarioClock mirrors plant::WarpSample field for field; drivers/ other than the emulator do not
+// depend on plant/, so the users convert.)
 
 #include <cstdint>
 #include <optional>
@@ -20,7 +22,6 @@
 #include "drivers/can/can_frame.h"
 #include "drivers/canopen/cob_id.h"
 #include "drivers/canopen/pdo.h"
-#include "plant/time_warp.h"
 
 namespace legbench::hip {
 
@@ -35,11 +36,17 @@ inline constexpr double kRateUnit = 1e-4;
 inline constexpr double kRateChangeUnit_per_s = 1e-3;
 inline constexpr int kDefaultHipNode = 4;
 
+struct ScenarioClock {
+  double tau_s = 0.0;       // scenario time
+  double rate = 0.0;        // d tau / dt
+  double rate_per_s = 0.0;  // d^2 tau / dt^2
+};
+
 std::uint32_t scenario_clock_cob_id(canopen::NodeId node);  // 200h + node-id
 
-// The frame for a warp sample; values out of range are clamped (tau wraps modulo 2^32 units).
-can::CanFrame encode_scenario_clock(canopen::NodeId node, const plant::WarpSample& warp);
-// The warp sample of a frame on the node's COB-ID; nothing for another frame or a short one.
-std::optional<plant::WarpSample> decode_scenario_clock(canopen::NodeId node, const can::CanFrame& frame);
+// The frame for a clock reading; values out of range are clamped (tau wraps modulo 2^32 units).
+can::CanFrame encode_scenario_clock(canopen::NodeId node, const ScenarioClock& clock);
+// The clock reading of a frame on the node's COB-ID; nothing for another frame or a short one.
+std::optional<ScenarioClock> decode_scenario_clock(canopen::NodeId node, const can::CanFrame& frame);
 
 }  // namespace legbench::hip

@@ -9,7 +9,7 @@ namespace {
 using namespace legbench;
 
 TEST(HipTimePdo, GoldenFrame) {
-  const can::CanFrame frame = hip::encode_scenario_clock(4, plant::WarpSample{1.5, 1.0, -2.0});
+  const can::CanFrame frame = hip::encode_scenario_clock(4, hip::ScenarioClock{1.5, 1.0, -2.0});
   EXPECT_EQ(frame.id(), 0x204u);
   ASSERT_EQ(frame.payload().size(), 8u);
   // 150000 = 0x000249F0, 10000 = 0x2710, -2000 = 0xF830; little-endian.
@@ -19,7 +19,7 @@ TEST(HipTimePdo, GoldenFrame) {
 
 TEST(HipTimePdo, RoundTripsWithinOneUnit) {
   for (double tau = 0.0; tau < 20000.0; tau = tau * 1.7 + 0.0123) {
-    const plant::WarpSample in{tau, 0.4321, 1.234};
+    const hip::ScenarioClock in{tau, 0.4321, 1.234};
     const auto out = hip::decode_scenario_clock(7, hip::encode_scenario_clock(7, in));
     ASSERT_TRUE(out.has_value());
     EXPECT_NEAR(out->tau_s, in.tau_s, hip::kTimeUnit_s / 2 + 1e-12);
@@ -29,12 +29,12 @@ TEST(HipTimePdo, RoundTripsWithinOneUnit) {
 }
 
 TEST(HipTimePdo, OtherFramesAreNotIt) {
-  const can::CanFrame frame = hip::encode_scenario_clock(4, plant::WarpSample{1.0, 1.0, 0.0});
+  const can::CanFrame frame = hip::encode_scenario_clock(4, hip::ScenarioClock{1.0, 1.0, 0.0});
   EXPECT_FALSE(hip::decode_scenario_clock(5, frame).has_value());
   EXPECT_FALSE(hip::decode_scenario_clock(4, can::CanFrame::data(0x204, can::IdFormat::standard, {1, 2, 3})).has_value());
   EXPECT_FALSE(hip::decode_scenario_clock(4, can::CanFrame::remote(0x204, can::IdFormat::standard, 8)).has_value());
   // Out of range values clamp instead of wrapping into nonsense.
-  const auto clamped = hip::decode_scenario_clock(4, hip::encode_scenario_clock(4, plant::WarpSample{-1.0, 9.0, -99.0}));
+  const auto clamped = hip::decode_scenario_clock(4, hip::encode_scenario_clock(4, hip::ScenarioClock{-1.0, 9.0, -99.0}));
   ASSERT_TRUE(clamped.has_value());
   EXPECT_EQ(clamped->tau_s, 0.0);
   EXPECT_NEAR(clamped->rate, 3.2767, 1e-12);

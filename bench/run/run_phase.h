@@ -1,0 +1,27 @@
+#pragma once
+// The phases of a run, in order; each is visible in the logs, the progress line, the RunStatus topic
+// and the recording.
+
+#include <cstdint>
+#include <string_view>
+
+namespace legbench::bench {
+
+enum class RunPhase : std::uint8_t { connect, configure, home, enable, ramp, gait, rest, disable, report };
+
+constexpr std::string_view to_string(RunPhase phase) {
+  switch (phase) {
+    case RunPhase::connect: return "connect";
+    case RunPhase::configure: return "configure";
+    case RunPhase::home: return "home";
+    case RunPhase::enable: return "enable";
+    case RunPhase::ramp: return "ramp";
+    case RunPhase::gait: return "gait";
+    case RunPhase::rest: return "rest";
+    case RunPhase::disable: return "disable";
+    case RunPhase::report: return "report";
+  }
+  return "unknown";
+}
+
+}  // namespace legbench::bench

@@ -1,0 +1,112 @@
+#include "bench/run/run_report.h"
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace legbench::bench {
+
+namespace {
+
+nlohmann::json latency_json(const LatencyFigures& f) {
+  return {{"p50_us", f.p50_us}, {"p99_us", f.p99_us}, {"p999_us", f.p999_us}, {"max_us", f.max_us}};
+}
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(path.string() + ": cannot write the run report");
+}
+
+std::string fixed(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+}  // namespace
+
+std::string summary_text(const RunSummary& s) {
+  std::string text;
+  text += "Run " + s.run_id + ": " + (s.verdict.passed ? "PASS" : "FAIL") + "\n";
+  text += "  scenario " + s.scenario + " (" + s.scenario_source + "), bench " + s.bench + ", bus " + s.bus + ", " +
+          (s.lockstep ? "lockstep" : "real time") + "\n";
+  text += "  " + std::to_string(s.cycles) + " cycles of " + fixed(s.period_s * 1e3, 1) + " ms = " +
+          fixed(s.run_time_s, 3) + " s of bus time in " + fixed(s.wall_s, 3) + " s of wall time\n";
+  if (!s.stop_reason.empty()) text += "  SAFE STOP: " + s.stop_reason + ": " + s.stop_detail + "\n";
+  text += "\nChecks\n";
+  for (const AcceptanceCheck& c : s.verdict.checks) {
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-28s %12.6g %-8s limit %-10.6g %s\n", c.name.c_str(), c.measured,
+                  c.unit.c_str(), c.limit, c.passed ? "ok" : "FAILED");
+    text += line;
+  }
+  text += "\nPhases\n";
+  for (const PhaseSpan& p : s.phases) {
+    text += "  " + std::string(to_string(p.phase)) + ": cycles " + std::to_string(p.first_cycle) + " .. " +
+            std::to_string(p.last_cycle) + "\n";
+  }
+  const auto latency = [](const LatencyFigures& f) {
+    return "p50 " + fixed(f.p50_us, 1) + " us, p99 " + fixed(f.p99_us, 1) + " us, p99.9 " + fixed(f.p999_us, 1) +
+           " us, max " + fixed(f.max_us, 1) + " us";
+  };
+  text += "\nLoop\n";
+  text += "  wake-up latency: " + latency(s.wakeup_latency) + "\n";
+  text += "  compute time:    " + latency(s.compute_time) + "\n";
+  text += "  overruns: " + std::to_string(s.overruns) + "\n";
+  text += "  telemetry: " + std::to_string(s.telemetry_samples) + " samples, " + std::to_string(s.telemetry_overflows) +
+          " lost; recording: " + std::to_string(s.recorded_rows) + " rows, " + std::to_string(s.recording_lost) + " lost\n";
+  text += "  bus: " + std::to_string(s.frames_sent) + " frames sent, " + std::to_string(s.frames_received) +
+          " received, " + std::to_string(s.tpdos_missed) + " TPDOs missed\n";
+  for (const std::string& w : s.realtime_warnings) text += "  warning: " + w + "\n";
+  if (!s.notable_events.empty()) {
+    text += "\nEvents\n";
+    for (const std::string& e : s.notable_events) text += "  " + e + "\n";
+  }
+  return text;
+}
+
+void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
+  nlohmann::json checks = nlohmann::json::array();
+  for (const AcceptanceCheck& c : s.verdict.checks) {
+    checks.push_back({{"name", c.name}, {"measured", c.measured}, {"limit", c.limit}, {"unit", c.unit}, {"passed", c.passed}});
+  }
+  nlohmann::json phases = nlohmann::json::array();
+  for (const PhaseSpan& p : s.phases) {
+    phases.push_back({{"phase", std::string(to_string(p.phase))}, {"first_cycle", p.first_cycle}, {"last_cycle", p.last_cycle}});
+  }
+  const nlohmann::json report = {
+      {"run_id", s.run_id},
+      {"scenario", {{"name", s.scenario}, {"source", s.scenario_source}}},
+      {"bench", s.bench},
+      {"bus", s.bus},
+      {"mode", s.lockstep ? "lockstep" : "real-time"},
+      {"started_utc", s.started_utc},
+      {"ended_utc", s.ended_utc},
+      {"wall_s", s.wall_s},
+      {"run_time_s", s.run_time_s},
+      {"period_s", s.period_s},
+      {"cycles", s.cycles},
+      {"planned_gait_cycles", s.planned_gait_cycles},
+      {"phases", phases},
+      {"stop", s.stop_reason.empty() ? nlohmann::json(nullptr)
+                                     : nlohmann::json{{"reason", s.stop_reason}, {"detail", s.stop_detail}}},
+      {"verdict", {{"passed", s.verdict.passed}, {"checks", checks}}},
+      {"loop",
+       {{"wakeup_latency", latency_json(s.wakeup_latency)},
+        {"compute_time", latency_json(s.compute_time)},
+        {"overruns", s.overruns}}},
+      {"telemetry", {{"samples", s.telemetry_samples}, {"overflows", s.telemetry_overflows}}},
+      {"recording", {{"rows", s.recorded_rows}, {"lost", s.recording_lost}, {"files", {"samples.csv", "events.log"}}}},
+      {"bus_traffic", {{"frames_sent", s.frames_sent}, {"frames_received", s.frames_received}, {"tpdos_missed", s.tpdos_missed}}},
+      {"realtime_warnings", s.realtime_warnings},
+      {"events", s.notable_events},
+  };
+  write_file(dir / "report.json", report.dump(2) + "\n");
+  write_file(dir / "summary.txt", summary_text(s));
+}
+
+}  // namespace legbench::bench

@@ -1,0 +1,25 @@
+#include "bench/run/feedforward_model.h"
+
+#include "plant/newton_euler.h"
+
+namespace legbench::bench {
+
+plant::LegParameters with_drive_armature(plant::LegParameters leg, const plant::DriveSet& drives) {
+  leg.reflected_inertia_kgm2 = plant::reflected_inertias_kgm2(drives);
+  return leg;
+}
+
+FeedforwardModel::FeedforwardModel(const plant::LegParameters& leg, const plant::DriveSet& drives)
+    : model_(plant::LegModel::build(with_drive_armature(leg, drives))), drives_(drives) {}
+
+const Feedforward& FeedforwardModel::compute(const plant::JointTrajectorySample& reference,
+                                             const plant::HipState& hip) noexcept {
+  latest_.joint_torque_Nm = plant::newton_euler_torques(model_, reference.q, reference.qd, reference.qdd, hip);
+  for (int j = 0; j < plant::kJointCount; ++j) {
+    latest_.drive_torque_Nm[j] = plant::total_ratio(drives_[j]) *
+                                 plant::motor_torque_Nm(drives_[j], latest_.joint_torque_Nm[j], reference.qd[j]);
+  }
+  return latest_;
+}
+
+}  // namespace legbench::bench

@@ -24,4 +24,11 @@ constexpr std::string_view to_string(RunPhase phase) {
   return "unknown";
 }
 
+// The cycles a run spent in one phase.
+struct PhaseSpan {
+  RunPhase phase = RunPhase::connect;
+  std::uint64_t first_cycle = 0;
+  std::uint64_t last_cycle = 0;
+};
+
 }  // namespace legbench::bench

@@ -21,12 +21,6 @@ struct LatencyFigures {
   double max_us = 0.0;
 };
 
-struct PhaseSpan {
-  RunPhase phase = RunPhase::connect;
-  std::uint64_t first_cycle = 0;
-  std::uint64_t last_cycle = 0;
-};
-
 struct RunSummary {
   std::string run_id;
   std::string scenario;         // name

@@ -21,6 +21,8 @@ constexpr std::string_view kHelp =
     "  pause | resume                            hold frames in their queues / release them\n"
     "  clear                                     remove all drop and corrupt rules\n"
     "  stats [reset]                             load figures (reset: start afresh)\n"
+    "  listen                                    this connection receives the emulator lines\n"
+    "  emulator TEXT                             relay TEXT to every listener (e.g. fault knee:silent)\n"
     "  help                                      this list";
 
 struct Argument {
@@ -205,6 +207,17 @@ HubCommand parse_hub_command(std::string_view text) {
   const std::string_view verb = words.front();
   const std::span<const std::string_view> rest(words.data() + 1, words.size() - 1);
 
+  if (verb == "emulator") {
+    // Everything after the verb, as typed (inner spaces kept), for the listeners to parse.
+    const std::size_t start = static_cast<std::size_t>(verb.data() - text.data()) + verb.size();
+    std::string_view relayed = text.substr(start);
+    const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+    while (!relayed.empty() && is_space(relayed.front())) relayed.remove_prefix(1);
+    while (!relayed.empty() && is_space(relayed.back())) relayed.remove_suffix(1);
+    if (relayed.empty()) throw HubCommandError("emulator: nothing to relay (e.g. 'emulator fault knee:silent')");
+    return EmulatorCommand{std::string(relayed)};
+  }
+
   if (verb == "drop") {
     const Arguments arguments(verb, rest, {"id", "mask", "count"});
     return DropCommand{parse_match(arguments), arguments.number("count", UINT64_MAX)};
@@ -242,8 +255,10 @@ HubCommand parse_hub_command(std::string_view text) {
   if (verb == "resume") return no_arguments(ResumeCommand{});
   if (verb == "clear") return no_arguments(ClearCommand{});
   if (verb == "help") return no_arguments(HelpCommand{});
+  if (verb == "listen") return no_arguments(ListenCommand{});
   throw HubCommandError("unknown command '" + std::string(verb) +
-                        "' (known: drop, corrupt, error-frame, bus-off, restart, pause, resume, clear, stats, help)");
+                        "' (known: drop, corrupt, error-frame, bus-off, restart, pause, resume, clear, stats, listen, "
+                        "emulator, help)");
 }
 
 std::string_view hub_command_help() { return kHelp; }

@@ -36,6 +36,14 @@
 //   stats [reset]
 //       Replies "ok frames=... bits=... busy_ns=... elapsed_ns=... load=... bits_per_s=... ..."
 //       (hub_stats.h); with reset, starts the figures afresh after replying.
+//   listen
+//       This control connection becomes a listener: it is sent, as one packet each, the text of every
+//       `emulator` command any connection gives from now on (the drive emulator's runtime faults,
+//       drivers/emulator/emulator_runner.h). A listener may still send commands; their replies and
+//       the relayed lines then share the connection, so a listener normally sends nothing more.
+//   emulator TEXT
+//       Relays TEXT (everything after the verb, e.g. `fault knee:over-temperature`) to every listener;
+//       replies "ok relayed=N" with the number of listeners it reached.
 //   help
 //       Replies with this list.
 
@@ -44,6 +52,7 @@
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <string_view>
 #include <variant>
 
@@ -88,9 +97,14 @@ struct StatsCommand {
   bool reset = false;
 };
 struct HelpCommand {};
+struct ListenCommand {};
+struct EmulatorCommand {
+  std::string text;  // relayed verbatim (trimmed)
+};
 
 using HubCommand = std::variant<DropCommand, CorruptCommand, ErrorFrameCommand, BusOffCommand, RestartCommand,
-                                PauseCommand, ResumeCommand, ClearCommand, StatsCommand, HelpCommand>;
+                                PauseCommand, ResumeCommand, ClearCommand, StatsCommand, HelpCommand, ListenCommand,
+                                EmulatorCommand>;
 
 class HubCommandError : public std::invalid_argument {
  public:

@@ -1,5 +1,8 @@
 #include "drivers/can/virtual_hub.h"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <poll.h>
 #include <sys/eventfd.h>
 #include <sys/prctl.h>
@@ -146,8 +149,13 @@ class VirtualHub::Engine {
 
   // Control
   void accept_controls();
-  void serve_control(FileDescriptor& control, Clock::time_point now);
-  std::string execute(std::string_view text, Clock::time_point now);
+  struct ControlConnection {
+    FileDescriptor socket;
+    bool listener = false;  // `listen`: receives the `emulator` lines
+  };
+  void serve_control(ControlConnection& control, Clock::time_point now);
+  std::string execute(std::string_view text, Clock::time_point now, ControlConnection& from);
+  std::size_t relay_to_listeners(std::string_view text);
 
   VirtualHubOptions options_;
   std::string owner_;
@@ -156,7 +164,7 @@ class VirtualHub::Engine {
   FileDescriptor wake_;
 
   std::vector<std::unique_ptr<Client>> clients_;
-  std::vector<FileDescriptor> controls_;
+  std::vector<ControlConnection> controls_;
   std::vector<pollfd> poll_fds_;
   std::uint32_t next_client_id_ = kHubSender + 1;
   std::uint64_t arrival_counter_ = 0;
@@ -203,7 +211,7 @@ void VirtualHub::Engine::run() {
       // A gone client stays in the set as -1 (ignored by poll) to keep indices aligned.
       poll_fds_.push_back({client->socket ? client->socket.get() : -1, events, 0});
     }
-    for (const auto& control : controls_) poll_fds_.push_back({control.get(), POLLIN, 0});
+    for (const auto& control : controls_) poll_fds_.push_back({control.socket.get(), POLLIN, 0});
 
     timespec timeout{};
     timespec* timeout_pointer = nullptr;
@@ -237,7 +245,7 @@ void VirtualHub::Engine::run() {
     for (std::size_t i = 0; i < control_count; ++i) {
       if (poll_fds_[kPollFirstClient + client_count + i].revents != 0) serve_control(controls_[i], now);
     }
-    std::erase_if(controls_, [](const FileDescriptor& control) { return !control; });
+    std::erase_if(controls_, [](const ControlConnection& control) { return !control.socket; });
     if ((poll_fds_[kPollListen].revents & POLLIN) != 0) accept_clients();
     if ((poll_fds_[kPollControlListen].revents & POLLIN) != 0) accept_controls();
   }
@@ -468,25 +476,39 @@ void VirtualHub::Engine::accept_controls() {
       ::send(connection.get(), kBusy.data(), kBusy.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
       continue;
     }
-    controls_.push_back(std::move(connection));
+    controls_.push_back(ControlConnection{std::move(connection), false});
   }
 }
 
-void VirtualHub::Engine::serve_control(FileDescriptor& control, Clock::time_point now) {
+void VirtualHub::Engine::serve_control(ControlConnection& control, Clock::time_point now) {
   std::array<char, kMaxCommandSize> text;
   for (;;) {
-    const ssize_t size = ::recv(control.get(), text.data(), text.size(), MSG_DONTWAIT);
+    if (!control.socket) return;
+    const ssize_t size = ::recv(control.socket.get(), text.data(), text.size(), MSG_DONTWAIT);
     if (size == 0 || (size < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
-      control.reset();  // closed; removed after the loop
+      control.socket.reset();  // closed; removed after the loop
       return;
     }
     if (size < 0) return;
-    const std::string reply = execute(std::string_view(text.data(), static_cast<std::size_t>(size)), now);
-    ::send(control.get(), reply.data(), reply.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+    const std::string reply = execute(std::string_view(text.data(), static_cast<std::size_t>(size)), now, control);
+    ::send(control.socket.get(), reply.data(), reply.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
   }
 }
 
-std::string VirtualHub::Engine::execute(std::string_view text, Clock::time_point now) {
+std::size_t VirtualHub::Engine::relay_to_listeners(std::string_view text) {
+  std::size_t relayed = 0;
+  for (ControlConnection& control : controls_) {
+    if (!control.listener || !control.socket) continue;
+    // Non-blocking: a listener that does not read loses the line rather than stalling the bus.
+    if (::send(control.socket.get(), text.data(), text.size(), MSG_DONTWAIT | MSG_NOSIGNAL) ==
+        static_cast<ssize_t>(text.size())) {
+      ++relayed;
+    }
+  }
+  return relayed;
+}
+
+std::string VirtualHub::Engine::execute(std::string_view text, Clock::time_point now, ControlConnection& from) {
   try {
     const HubCommand command = parse_hub_command(text);
     return std::visit(
@@ -535,6 +557,13 @@ std::string VirtualHub::Engine::execute(std::string_view text, Clock::time_point
               return reply;
             },
             [&](const HelpCommand&) -> std::string { return "ok\n" + std::string(hub_command_help()); },
+            [&](const ListenCommand&) -> std::string {
+              from.listener = true;
+              return "ok listening";
+            },
+            [&](const EmulatorCommand& emulator) -> std::string {
+              return "ok relayed=" + std::to_string(relay_to_listeners(emulator.text));
+            },
         },
         command);
   } catch (const HubCommandError& error) {
@@ -561,7 +590,8 @@ HubStats VirtualHub::Engine::snapshot(Clock::time_point now) const {
 VirtualHub::VirtualHub(VirtualHubOptions options)
     : socket_path_(options.socket_path),
       control_path_(control_socket_path(options.socket_path)),
-      on_stop_(std::move(options.on_stop)) {
+      on_stop_(std::move(options.on_stop)),
+      realtime_priority_(options.realtime_priority) {
   check_options(options);
   engine_ = std::make_unique<Engine>(std::move(options), control_path_);
 }
@@ -571,6 +601,12 @@ VirtualHub::~VirtualHub() { stop(); }
 void VirtualHub::start() {
   if (thread_.joinable() || final_stats_) return;
   thread_ = std::thread([engine = engine_.get()] { engine->run(); });
+  if (realtime_priority_) {
+    // The hub stands for the wire: under a loaded host it must not lag behind the nodes it carries.
+    sched_param param{};
+    param.sched_priority = *realtime_priority_;
+    realtime_error_ = pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &param);
+  }
 }
 
 HubStats VirtualHub::stop() {

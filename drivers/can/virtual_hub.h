@@ -60,6 +60,9 @@ struct VirtualHubOptions {
   std::size_t client_queue_frames = 64;     // per-client transmit queue (see above)
   std::size_t backlog_frames = 16384;       // frames kept for slow receivers; at least 64
   std::function<void(const HubStats&)> on_stop;  // the report at exit, e.g. to print it
+  // SCHED_FIFO priority of the hub's thread (an embedded real-time run); empty = the default policy.
+  // Refused (not root, no LimitRTPRIO): realtime_error() says why and the hub runs on without.
+  std::optional<int> realtime_priority;
 };
 
 class VirtualHub {
@@ -83,6 +86,8 @@ class VirtualHub {
   // A control command over PATH.ctl, exactly as an external tool sends it; returns the reply.
   std::string command(std::string_view text) const;
   HubStats stats() const;  // command("stats"), parsed
+  // The errno of a refused realtime_priority, 0 when it was granted or not asked for.
+  int realtime_error() const { return realtime_error_; }
 
  private:
   class Engine;
@@ -90,6 +95,8 @@ class VirtualHub {
   std::string socket_path_;
   std::string control_path_;
   std::function<void(const HubStats&)> on_stop_;
+  std::optional<int> realtime_priority_;
+  int realtime_error_ = 0;
   std::unique_ptr<Engine> engine_;
   std::thread thread_;
   std::optional<HubStats> final_stats_;

@@ -176,8 +176,11 @@ double CascadeController::update_motion_loops(std::int32_t position_actual, doub
                              : static_cast<double>(target);
       const std::int64_t error = std::llround(position_demand_) - static_cast<std::int64_t>(position_actual);
       check_following_error(error);
+      const double demand_slope_radps =
+          static_cast<double>(target - previous_target_) * rad_per_increment_ / ticks_.period_s;
       velocity_demand_radps_ = std::clamp(
           g.position_p_per_s * static_cast<double>(error) * rad_per_increment_ +
+              config_.demand_velocity_feedforward * demand_slope_radps +
               set_points_.velocity_offset * radps_per_velocity_unit_,
           -config_.max_motor_speed_radps, config_.max_motor_speed_radps);
       current = velocity_pi_.update(velocity_demand_radps_ - motor_speed_radps, torque_ff_A, current_limit_A,

@@ -125,6 +125,13 @@ struct CascadeConfig {
   FollowingErrorLimits following_error;
   bool interpolate_position = true;
   bool back_emf_feedforward = true;
+  // csp: the velocity demand gets the slope of the position demand, (607Ah - previous 607Ah) / period,
+  // times this factor, as the EPOS4's position controller adds its "feed-forward velocity" (30A1h:04,
+  // EPOS4: verify the object) to what the position error asks for. 0 (the default here) = position
+  // error and 60B1h only; then a trajectory without 60B1h is followed at a lag of speed / Kp, e.g. 0.1
+  // rad at the knee's 5 rad/s. The emulated EPOS4 (drive_emulator.h) turns it on: legbench's RPDO1 has
+  // no room for 60B1h. A master that sends both gets both.
+  double demand_velocity_feedforward = 0.0;
 };
 
 // PI with output clamp and conditional integration (a helper of the cascade, public for its tests).

@@ -16,6 +16,7 @@ CascadeConfig cascade_config(const AxisConfig& config) {
   c.following_error = config.following_error;
   c.interpolate_position = config.interpolate_position;
   c.back_emf_feedforward = config.back_emf_feedforward;
+  c.demand_velocity_feedforward = config.demand_velocity_feedforward;
   return c;
 }
 
@@ -81,6 +82,7 @@ void DriveAxis::reset(const JointSample& joint, int backlash_side) {
   backlash_.reset_in_contact(config_.gear, backlash_side);
   command_ = AxisCommand{};
   over_temperature_ = false;
+  bridge_fault_ticks_ = 0;
   controller_.clear_faults();
   const std::int32_t count = encoder_count(joint.q_rad);
   controller_.reset(count);
@@ -115,9 +117,13 @@ double DriveAxis::advance(const JointSample& joint) {
         current_demand =
             controller_.update_motion_loops(encoder_count(joint.q_rad), motor_speed, motor_.current_limit_A());
       }
-      const double voltage = controller_.update_current_loop(current_demand, motor_.current_A(),
-                                                             motor_.back_emf_V(motor_speed),
-                                                             motor_.config().supply_voltage_V);
+      double voltage = controller_.update_current_loop(current_demand, motor_.current_A(),
+                                                       motor_.back_emf_V(motor_speed),
+                                                       motor_.config().supply_voltage_V);
+      if (bridge_fault_ticks_ > 0) {
+        voltage = motor_.config().supply_voltage_V;  // injected: the bridge stuck at full voltage
+        --bridge_fault_ticks_;
+      }
       motor_.step(voltage, motor_speed, dt);
     } else {
       motor_.step_disabled(dt);

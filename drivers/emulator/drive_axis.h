@@ -53,6 +53,7 @@ struct AxisConfig {
   double max_motor_speed_radps = 0.0;
   bool interpolate_position = true;   // CascadeConfig::interpolate_position
   bool back_emf_feedforward = true;   // CascadeConfig::back_emf_feedforward
+  double demand_velocity_feedforward = 0.0;  // CascadeConfig::demand_velocity_feedforward
 };
 
 // An axis for a drive from drives.yaml acting on a joint whose own inertia (the leg's, without the
@@ -111,6 +112,16 @@ class DriveAxis {
 
   void clear_faults();
 
+  // Fault injection through the physics (drive_emulator.h, fault_spec.h):
+  //   inject_winding_heat   heat put into the winding at once: the over-temperature check of the next
+  //                         plant step trips on it, and the winding cools as it would;
+  //   inject_bridge_fault   for the next `current_ticks` current-loop ticks with the power stage on, the
+  //                         bridge applies the full supply voltage whatever the current loop asks (a
+  //                         failed gate driver): the current rises through the over-current trip.
+  void inject_winding_heat(double energy_J) { motor_.add_winding_heat(energy_J); }
+  void inject_bridge_fault(int current_ticks) { bridge_fault_ticks_ = current_ticks > 0 ? current_ticks : 0; }
+  bool bridge_fault_pending() const { return bridge_fault_ticks_ > 0; }
+
   const AxisFeedback& feedback() const { return feedback_; }
   const AxisConfig& config() const { return config_; }
   const TickCounts& ticks() const { return ticks_; }
@@ -135,6 +146,7 @@ class DriveAxis {
   double period_start_angle_rad_ = 0.0;  // joint + gap at the period's start
   double current_sum_A_ = 0.0;
   bool over_temperature_ = false;
+  int bridge_fault_ticks_ = 0;
 };
 
 }  // namespace legbench::emulator

@@ -47,6 +47,8 @@ DriveSetPhysics::DriveSetPhysics(const plant::LegParameters& leg, const AxisConf
       simulation_(model_, plant_options(options.simulation, ticks_), hip),
       axes_{DriveAxis(axes[0], options.timing), DriveAxis(axes[1], options.timing),
             DriveAxis(axes[2], options.timing)} {
+  joint_inertia_kgm2_ = joint_inertias_kgm2(leg, plant::JointVector::Zero());
+  for (int i = 0; i < kAxisCount; ++i) joint_inertia_kgm2_[i] += axes[i].gear.rotor_inertia_kgm2;
   reset(plant::JointVector::Zero(), plant::JointVector::Zero());
 }
 
@@ -62,13 +64,27 @@ void DriveSetPhysics::reset(const plant::JointVector& q, const plant::JointVecto
     feedback_[i] = axes_[i].feedback();
   }
   torques_.setZero();
+  for (auto& brake : brakes_) brake.reset();
+}
+
+void DriveSetPhysics::apply_brake(int index) {
+  constexpr double kClampRadps = 300.0;  // the clamp's natural frequency (JointBrake)
+  const double inertia = joint_inertia_kgm2_[index];
+  brakes_[index] = JointBrake{simulation_.state().q[index], inertia * kClampRadps * kClampRadps,
+                              2.0 * inertia * kClampRadps};
 }
 
 const AxisFeedbacks& DriveSetPhysics::step(const AxisCommands& commands) {
   for (int i = 0; i < kAxisCount; ++i) axes_[i].begin_period(commands[i]);
   for (int s = 0; s < ticks_.plant_steps_per_period; ++s) {
     const plant::PlantState& state = simulation_.state();
-    for (int i = 0; i < kAxisCount; ++i) torques_[i] = axes_[i].advance(sample(state, i));
+    for (int i = 0; i < kAxisCount; ++i) {
+      torques_[i] = axes_[i].advance(sample(state, i));
+      if (const auto& brake = brakes_[i]) {
+        torques_[i] -= brake->stiffness_Nm_per_rad * (state.q[i] - brake->hold_q_rad) +
+                       brake->damping_Nms_per_rad * state.qd[i];
+      }
+    }
     simulation_.step(torques_);
   }
   const plant::PlantState& state = simulation_.state();

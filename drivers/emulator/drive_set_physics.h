@@ -33,6 +33,7 @@
 // tests/drivers/emulator/no_allocation_test.cpp counts).
 
 #include <array>
+#include <optional>
 
 #include "drivers/emulator/drive_axis.h"
 #include "plant/drive_parameters.h"
@@ -62,6 +63,17 @@ AxisConfigs make_axis_configs(const plant::DriveSet& drives, const plant::LegPar
 // The diagonal of the leg's joint-space mass matrix at q (hip fixed), without armature.
 plant::JointVector joint_inertias_kgm2(const plant::LegParameters& leg, const plant::JointVector& q);
 
+// Fault injection (drive_emulator.h, following-error): a brake that blocks a joint, a stiff damped
+// spring to the angle it held when applied, acting with the drive's torque on the plant. Stiffness and
+// damping are chosen from the joint's inertia (with the armature) for a 300 rad/s critically damped
+// clamp: stiff enough that the drive's peak torque moves the joint by a few tens of increments, soft
+// enough for the plant's step (omega dt = 0.15 at 2 kHz).
+struct JointBrake {
+  double hold_q_rad = 0.0;
+  double stiffness_Nm_per_rad = 0.0;
+  double damping_Nms_per_rad = 0.0;
+};
+
 class DriveSetPhysics {
  public:
   // hip is referenced and must outlive the set. Throws std::invalid_argument from the parts (timing,
@@ -74,6 +86,11 @@ class DriveSetPhysics {
 
   // Advances one interpolation period under these commands; the actual values at its end.
   const AxisFeedbacks& step(const AxisCommands& commands);
+
+  // Fault injection: block joint `index` where it stands now (see JointBrake), or release it.
+  void apply_brake(int index);
+  void release_brake(int index) { brakes_[index].reset(); }
+  bool brake_applied(int index) const { return brakes_[index].has_value(); }
 
   const AxisFeedbacks& feedback() const { return feedback_; }
   const plant::PlantState& plant_state() const { return simulation_.state(); }
@@ -94,6 +111,8 @@ class DriveSetPhysics {
   std::array<DriveAxis, kAxisCount> axes_;
   AxisFeedbacks feedback_{};
   plant::JointVector torques_ = plant::JointVector::Zero();
+  std::array<std::optional<JointBrake>, kAxisCount> brakes_{};
+  plant::JointVector joint_inertia_kgm2_ = plant::JointVector::Zero();  // with armature, at q = 0
 };
 
 }  // namespace legbench::emulator

@@ -101,6 +101,10 @@ void WindingThermalModel::update_transition(double dt_s) {
   cached_dt_s_ = dt_s;
 }
 
+void WindingThermalModel::add_winding_heat(double energy_J) {
+  if (energy_J > 0.0) rise_winding_K_ += energy_J / winding_heat_capacity_J_per_K();
+}
+
 void WindingThermalModel::step(double power_W, double dt_s) {
   if (!(dt_s > 0.0)) return;
   if (dt_s != cached_dt_s_) update_transition(dt_s);

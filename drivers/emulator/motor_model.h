@@ -76,6 +76,10 @@ class WindingThermalModel {
   double housing_C() const { return config_.ambient_C + rise_housing_K_; }
   // Where the winding settles under a held power (resistances in series).
   double steady_winding_C(double power_W) const;
+  // Fault injection (drive_emulator.h, over-temperature): `energy_J` put into the winding at once, as a
+  // hot spot would; it then cools through the network like any other heat. C_w = 1 / (a R_th1).
+  void add_winding_heat(double energy_J);
+  double winding_heat_capacity_J_per_K() const { return 1.0 / (a_ * config_.winding_to_housing_K_per_W); }
   const ThermalConfig& config() const { return config_; }
 
  private:
@@ -137,6 +141,8 @@ class MotorModel {
 
   double winding_C() const { return thermal_.winding_C(); }
   double housing_C() const { return thermal_.housing_C(); }
+  // Fault injection: heat put into the winding at once (WindingThermalModel::add_winding_heat).
+  void add_winding_heat(double energy_J) { thermal_.add_winding_heat(energy_J); }
   bool over_temperature() const { return thermal_.winding_C() >= config_.thermal.max_winding_C; }
   // I^2 t: derated from the moment the winding reaches its limit until it has cooled by the hysteresis.
   bool derated() const { return derated_; }

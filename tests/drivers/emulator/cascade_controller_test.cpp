@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "tests/drivers/emulator/drive_data.h"
+#include "bench/config/drive_data.h"
 #include "drivers/cia402/drive_units.h"
 
 namespace legbench::emulator {
@@ -77,9 +77,9 @@ TEST(LoopTiming, ErrorsNameTheValuesAndTheFix) {
 // Kp = 2 pi 100 x 6.07e-5 / 0.0293 = 1.30 A s/rad, Ki = Kp x 0.25 x 2 pi 100 = 205 A/rad; position
 // Kp = 2 pi 20 = 125.7 1/s.
 TEST(GainDesign, FromBandwidthsAndInertia) {
-  const MotorConfig motor = make_motor_config(test::dcx35l());
-  const double n = plant::total_ratio(test::knee_drive());
-  const double inertia = (plant::reflected_inertia_kgm2(test::knee_drive()) + 0.716) / (n * n);
+  const MotorConfig motor = make_motor_config(config::default_drive_data()[0].motor);
+  const double n = plant::total_ratio(config::default_drive_data()[0]);
+  const double inertia = (plant::reflected_inertia_kgm2(config::default_drive_data()[0]) + 0.716) / (n * n);
   EXPECT_NEAR(inertia, 6.07e-5, 0.01e-5);
   const CascadeGains g = design_gains(motor, inertia);
   EXPECT_NEAR(g.current_p_V_per_A, 0.13e-3 * 2 * std::numbers::pi * 800, 1e-12);
@@ -106,9 +106,9 @@ TEST(PiController, ConditionalIntegration) {
 
 CascadeConfig knee_cascade() {
   CascadeConfig c;
-  c.units = cia402::make_drive_units(test::knee_drive());
+  c.units = cia402::make_drive_units(config::default_drive_data()[0]);
   c.torque_constant_Nm_per_A = 0.0293;
-  c.max_motor_speed_radps = plant::drive_speed_limit_radps(test::knee_drive());
+  c.max_motor_speed_radps = plant::drive_speed_limit_radps(config::default_drive_data()[0]);
   c.gains.position_p_per_s = 100.0;
   return c;
 }

@@ -16,7 +16,7 @@
 #include <iostream>
 #include <numbers>
 
-#include "tests/drivers/emulator/drive_data.h"
+#include "bench/config/drive_data.h"
 #include "drivers/cia402/drive_units.h"
 #include "plant/drive_parameters.h"
 
@@ -27,7 +27,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kKneeLegInertia = 0.716;  // kg m^2, joint_inertias_kgm2 of the default leg at q = 0
 
-AxisConfig knee_config() { return make_axis_config(test::knee_drive(), kKneeLegInertia); }
+AxisConfig knee_config() { return make_axis_config(config::default_drive_data()[0], kKneeLegInertia); }
 
 // A rigid inertia under the axis's torque and a load torque, integrated exactly over each plant step
 // with the torque held (as the leg simulation holds it).
@@ -141,7 +141,7 @@ Tracking track_sine(const Sine& sine, bool feed_forward) {
   AxisConfig config = knee_config();
   config.following_error.window_increments = 10000;
   InertiaRig rig(config);
-  const plant::DriveParameters drive = test::knee_drive();
+  const plant::DriveParameters drive = config::default_drive_data()[0];
   const cia402::DriveUnits& units = rig.axis().config().units;
   const double period = rig.axis().ticks().period_s;
   rig.start(sine.q(0.0), sine.qd(0.0));
@@ -194,7 +194,7 @@ TEST(DriveAxis, CsvTracksTheVelocity) {
   for (int k = 0; k < 250; ++k) f = rig.period(command);  // 0.5 s
   EXPECT_NEAR(f.velocity_actual, 1000, 1);
   EXPECT_NEAR(rig.qd(), 1000.0 / 1152.0, 1e-3);
-  const double motor_torque = 5.0 / (0.729 * plant::total_ratio(test::knee_drive()));
+  const double motor_torque = 5.0 / (0.729 * plant::total_ratio(config::default_drive_data()[0]));
   EXPECT_NEAR(f.torque_actual, motor_torque / 0.12 * 1000.0, 3);
   EXPECT_NEAR(f.current_actual_mA, motor_torque / 0.0293 * 1000.0, 20);
   EXPECT_EQ(f.following_error, 0);  // not csp
@@ -215,7 +215,7 @@ TEST(DriveAxis, CstProducesTheCommandedTorque) {
   command.set_points.target_torque = 500;
   AxisFeedback f;
   for (int k = 0; k < 100; ++k) f = rig.period(command);  // 0.2 s: qd ~ 1.2 rad/s
-  const double n = plant::total_ratio(test::knee_drive());
+  const double n = plant::total_ratio(config::default_drive_data()[0]);
   EXPECT_NEAR(rig.torque(), 0.729 * n * 0.06, 1e-3);
   EXPECT_EQ(f.torque_actual, 500);
   EXPECT_NEAR(f.current_actual_mA, 2048, 1);

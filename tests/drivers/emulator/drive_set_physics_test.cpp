@@ -17,7 +17,7 @@
 #include <optional>
 #include <utility>
 
-#include "tests/drivers/emulator/drive_data.h"
+#include "bench/config/drive_data.h"
 #include "drivers/cia402/drive_units.h"
 #include "plant/drive_parameters.h"
 #include "plant/newton_euler.h"
@@ -34,7 +34,7 @@ TEST(DriveSetPhysics, AxisConfigsFromTheLegsInertia) {
   EXPECT_NEAR(inertia[0], 0.716, 1e-3);
   EXPECT_NEAR(inertia[1], 0.0561, 1e-4);
   EXPECT_NEAR(inertia[2], 0.000268, 1e-6);
-  const AxisConfigs axes = make_axis_configs(test::drive_set(), plant::LegParameters{});
+  const AxisConfigs axes = make_axis_configs(config::default_drive_data(), plant::LegParameters{});
   // Velocity gain w_v (J_r + J_leg) / (N^2 k_M): knee 1.30, ankle_pf 0.328, ankle_ie 0.248 A s/rad.
   EXPECT_NEAR(axes[0].gains.velocity_p_As_per_rad, 1.30, 0.01);
   EXPECT_NEAR(axes[1].gains.velocity_p_As_per_rad, 0.328, 0.002);
@@ -45,7 +45,7 @@ TEST(DriveSetPhysics, AxisConfigsFromTheLegsInertia) {
 // The set with default options on the default leg.
 struct Bench {
   explicit Bench(const DriveSetOptions& options = {}, std::uint32_t window = 2000, const LoopBandwidths& bw = {})
-      : drives(test::drive_set()), configs(make_axis_configs(drives, plant::LegParameters{}, bw)) {
+      : drives(config::default_drive_data()), configs(make_axis_configs(drives, plant::LegParameters{}, bw)) {
     for (AxisConfig& c : configs) c.following_error.window_increments = window;
     set.emplace(plant::LegParameters{}, configs, hip, options);
   }

@@ -11,13 +11,13 @@
 #include <cmath>
 #include <numbers>
 
-#include "tests/drivers/emulator/drive_data.h"
+#include "bench/config/drive_data.h"
 #include "plant/drive_parameters.h"
 
 namespace legbench::emulator {
 namespace {
 
-const GearTrainConfig kKnee = make_gear_train_config(test::knee_drive());
+const GearTrainConfig kKnee = make_gear_train_config(config::default_drive_data()[0]);
 
 TEST(GearTrain, FromTheDriveData) {
   EXPECT_NEAR(kKnee.ratio, 16 * 2 * std::numbers::pi * 1.2, 1e-12);
@@ -48,8 +48,8 @@ TEST(GearTrain, EfficiencyByPowerFlow) {
 // Given joint torques and speeds of both signs away from standstill, the motor torque of the train is
 // plant::motor_torque_Nm's, and the train transmits it back to the same joint torque.
 TEST(GearTrain, ConsistentWithThePlantConvention) {
-  const plant::DriveParameters knee = test::knee_drive();
-  const plant::DriveParameters ie = test::ankle_ie_drive();
+  const plant::DriveParameters knee = config::default_drive_data()[0];
+  const plant::DriveParameters ie = config::default_drive_data()[2];
   const GearTrainConfig ie_gear = make_gear_train_config(ie);
   for (const double tau : {-40.0, -3.0, 0.5, 12.0, 77.0}) {
     for (const double qd : {-6.0, -2.0, -1.0, 1.0, 2.0, 6.0}) {  // >= 20 v_s: tanh is 1 to the last bit

@@ -12,15 +12,18 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <numbers>
 #include <stdexcept>
 
-#include "tests/drivers/emulator/drive_data.h"
+#include "bench/config/drive_data.h"
 #include "drivers/emulator/cascade_controller.h"
 
 namespace legbench::emulator {
 namespace {
 
-MotorConfig dcx_config(const MotorThermalData& thermal = {}) { return make_motor_config(test::dcx35l(), thermal); }
+constexpr double kRpm = 2.0 * std::numbers::pi / 60.0;  // rad/s per rpm
+
+MotorConfig dcx_config(const MotorThermalData& thermal = {}) { return make_motor_config(config::default_drive_data()[0].motor, thermal); }
 
 MotorThermalData constant_resistance() {
   MotorThermalData data;
@@ -45,7 +48,7 @@ TEST(MotorConfig, DefaultsFromTheDataSheet) {
 }
 
 TEST(MotorConfig, ErrorsNameTheField) {
-  plant::MotorParameters bad = test::dcx35l();
+  plant::MotorParameters bad = config::default_drive_data()[0].motor;
   bad.terminal_inductance_H = 0.0;
   try {
     make_motor_config(bad);
@@ -78,7 +81,7 @@ TEST(MotorModel, ElectricalStepIsTheExactRlSolution) {
 // flows; 1 V above it drives 1 V / R.
 TEST(MotorModel, BackEmfOpposesTheVoltage) {
   MotorModel motor(dcx_config(constant_resistance()));
-  const double omega = 2000.0 * test::kRpm;
+  const double omega = 2000.0 * kRpm;
   EXPECT_NEAR(motor.back_emf_V(omega), 0.0293 * omega, 1e-12);
   EXPECT_NEAR(motor.back_emf_V(omega), 6.137, 1e-3);
   for (int k = 0; k < 200; ++k) motor.step(motor.back_emf_V(omega), omega, 1e-4);

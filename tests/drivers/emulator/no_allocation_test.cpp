@@ -1,6 +1,7 @@
 // The emulator's cyclic path allocates nothing: DriveSetPhysics::step (three axes: motor, drive train,
 // cascaded loops, encoder; the Simbody leg) over 500 periods in csp, csv and cst, and a disabled
-// period. Counts every operator new of the process while step() runs (tests/support).
+// period; and a whole SYNC cycle of the CANopen side. Counts every operator new of the process while
+// the cycle runs (tests/support).
 
 #include <gtest/gtest.h>
 
@@ -10,7 +11,8 @@
 #include "drivers/cia402/drive_units.h"
 #include "drivers/emulator/drive_set_physics.h"
 #include "plant/hip_motion.h"
-#include "tests/drivers/emulator/drive_data.h"
+#include "bench/config/drive_data.h"
+#include "tests/drivers/emulator/emulator_harness.h"
 #include "tests/support/allocation_counter.h"
 
 namespace legbench::emulator {
@@ -25,7 +27,7 @@ TEST(NoAllocation, FiveHundredPeriodsOfTheDriveSet) {
     ::operator delete(memory);
     ASSERT_EQ(counter.count(), 1u);
   }
-  const plant::DriveSet drives = emulator::test::drive_set();
+  const plant::DriveSet drives = config::default_drive_data();
   const AxisConfigs configs = make_axis_configs(drives, plant::LegParameters{});
   const plant::FixedHip hip;
   DriveSetPhysics set(plant::LegParameters{}, configs, hip);
@@ -54,6 +56,43 @@ TEST(NoAllocation, FiveHundredPeriodsOfTheDriveSet) {
   }
   EXPECT_EQ(allocations, 0u);
   EXPECT_NE(checksum, 0);
+}
+
+}  // namespace
+}  // namespace legbench::emulator
+
+namespace legbench::emulator {
+namespace {
+
+// The same for the CANopen side: one SYNC cycle of the three emulated drives (RPDO1 x 3 latched, TPDOs
+// packed and sent, the physics' period, the actual values and the state machines), 300 cycles in csp.
+TEST(NoAllocation, SyncCyclesOfTheEmulator) {
+  test::ThreeDrives t;
+  t.bring_up();
+  FrameList out;
+  std::array<canopen::CanFrame, kAxisCount> rpdos;
+  const canopen::CanFrame sync = canopen::encode_sync();
+  std::uint64_t allocations = 0;
+  std::size_t frames = 0;
+  for (int k = 0; k < 300; ++k) {
+    for (int i = 0; i < kAxisCount; ++i) {
+      const auto target = static_cast<std::int32_t>(
+          t.emulator.drive(i).objects().get(cia402::object::kPositionActualValue.address) + 20);
+      const auto payload = cia402::default_pdos::kRpdo1Mapping.pack({target, 0, cia402::controlword::kEnableOperation});
+      rpdos[static_cast<std::size_t>(i)] =
+          canopen::CanFrame::data(0x201 + static_cast<std::uint32_t>(i), can::IdFormat::standard, payload->span());
+    }
+    out.clear();
+    const AllocationWindow counter;
+    for (const canopen::CanFrame& f : rpdos) t.emulator.on_frame(f, std::chrono::nanoseconds::zero(), out);
+    t.emulator.on_frame(sync, std::chrono::nanoseconds::zero(), out);
+    t.emulator.on_time(std::chrono::nanoseconds::zero(), out);
+    allocations += counter.count();
+    frames += out.size();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(frames, 300u * 3u + 60u * 3u);  // TPDO1 every SYNC, TPDO2 every 5th, per drive
+  for (int i = 0; i < kAxisCount; ++i) EXPECT_EQ(t.emulator.drive(i).state(), cia402::State::operation_enabled);
 }
 
 }  // namespace

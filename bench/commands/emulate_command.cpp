@@ -1,0 +1,293 @@
+// `legbench emulate`: the three prosthesis drives, emulated (drivers/emulator/drive_emulator.h), on a CAN
+// bus: a virtual hub (its own, with --serve, or one that `legbench bus serve` runs) or SocketCAN. It runs
+// until SIGINT or SIGTERM and logs every NMT and CiA 402 state change, fault and injected fault.
+//
+// Stopping: SIGINT and SIGTERM are blocked before any thread starts and read from a signalfd in the main
+// thread, which only waits for them (and notices a runner that ended because the bus went away); the
+// emulator runs in the runner's thread (emulator_runner.h), the hub, with --serve, in its own.
+//
+// Exit codes (command.h): 0 stopped by a signal; 2 bad flags, scenario, fault spec or a bus that cannot be
+// opened (nothing sent); 3 the bus went away while running.
+
+#include <poll.h>
+#include <pthread.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "bench/commands/command.h"
+#include "bench/config/drive_data.h"
+#include "bench/config/scenario.h"
+#include "drivers/can/bus.h"
+#include "drivers/can/bus_error.h"
+#include "drivers/can/bus_url.h"
+#include "drivers/can/file_descriptor.h"
+#include "drivers/can/virtual_hub.h"
+#include "drivers/canopen/emcy.h"
+#include "drivers/canopen/nmt.h"
+#include "drivers/cia402/state_machine.h"
+#include "drivers/emulator/drive_emulator.h"
+#include "drivers/emulator/emulator_runner.h"
+#include "drivers/emulator/fault_spec.h"
+#include "plant/hip_motion.h"
+#include "plant/hip_trajectory.h"
+#include "plant/leg_parameters.h"
+
+namespace legbench::commands {
+
+namespace {
+
+using emulator::DriveEmulator;
+using emulator::EmulatorEvent;
+using emulator::EmulatorOptions;
+using emulator::EmulatorRunner;
+
+constexpr std::string_view kVirtualScheme = "virtual:";
+constexpr int kWatchMs = 100;  // how often the main thread looks whether the runner ended by itself
+
+struct EmulateOptions {
+  std::string bus;
+  std::string nodes;
+  std::string scenario;
+  std::vector<std::string> faults;
+  bool lockstep = false;
+  bool serve = false;
+};
+
+class UsageError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// "knee=1,ankle_pf=2,ankle_ie=3"; any subset, the rest keep their defaults.
+std::array<canopen::NodeId, emulator::kAxisCount> parse_nodes(const std::string& text) {
+  std::array<canopen::NodeId, emulator::kAxisCount> nodes{1, 2, 3};
+  if (text.empty()) return nodes;
+  std::string_view rest = text;
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    const std::string_view item = rest.substr(0, comma);
+    rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
+    const std::size_t equals = item.find('=');
+    if (equals == std::string_view::npos) {
+      throw UsageError("--nodes: '" + std::string(item) + "' is not JOINT=ID (e.g. knee=1,ankle_pf=2,ankle_ie=3)");
+    }
+    const std::string_view joint = item.substr(0, equals);
+    const std::string_view id = item.substr(equals + 1);
+    int index = -1;
+    for (int j = 0; j < plant::kJointCount; ++j) {
+      if (joint == plant::kJointNames[static_cast<std::size_t>(j)]) index = j;
+    }
+    if (index < 0) throw UsageError("--nodes: unknown joint '" + std::string(joint) + "' (knee, ankle_pf, ankle_ie)");
+    unsigned value = 0;
+    const auto [end, error] = std::from_chars(id.data(), id.data() + id.size(), value);
+    const auto node = canopen::NodeId::from(value);
+    if (error != std::errc() || end != id.data() + id.size() || !node) {
+      throw UsageError("--nodes: node-id '" + std::string(id) + "' for " + std::string(joint) + " is not 1..127");
+    }
+    nodes[static_cast<std::size_t>(index)] = *node;
+  }
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    for (std::size_t k = i + 1; k < nodes.size(); ++k) {
+      if (nodes[i] == nodes[k]) {
+        throw UsageError("--nodes: " + std::string(plant::kJointNames[i]) + " and " + plant::kJointNames[k] +
+                         " both have node-id " + std::to_string(nodes[i].value()));
+      }
+    }
+  }
+  return nodes;
+}
+
+// SIGINT / SIGTERM blocked (every thread started later inherits the mask) and read from a signalfd.
+class StopSignals {
+ public:
+  StopSignals() {
+    sigset_t set;
+    ::sigemptyset(&set);
+    ::sigaddset(&set, SIGINT);
+    ::sigaddset(&set, SIGTERM);
+    if (const int error = ::pthread_sigmask(SIG_BLOCK, &set, nullptr); error != 0) {
+      throw std::runtime_error(can::system_error_text("pthread_sigmask", error));
+    }
+    // A shell starts background jobs with SIGINT ignored; blocked first, nothing is lost by resetting it.
+    struct sigaction default_action {};
+    default_action.sa_handler = SIG_DFL;
+    ::sigemptyset(&default_action.sa_mask);
+    ::sigaction(SIGINT, &default_action, nullptr);
+    ::sigaction(SIGTERM, &default_action, nullptr);
+    fd_.reset(::signalfd(-1, &set, SFD_NONBLOCK | SFD_CLOEXEC));
+    if (!fd_) throw std::runtime_error(can::system_error_text("signalfd", errno));
+  }
+  int fd() const { return fd_.get(); }
+  int take() {
+    signalfd_siginfo info{};
+    if (::read(fd_.get(), &info, sizeof info) != static_cast<ssize_t>(sizeof info)) return 0;
+    return static_cast<int>(info.ssi_signo);
+  }
+
+ private:
+  can::FileDescriptor fd_;
+};
+
+void log_event(const EmulatorEvent& event) {
+  const std::string_view joint = plant::kJointNames[static_cast<std::size_t>(event.axis)];
+  const unsigned node = event.node.value();
+  const double t_s = std::chrono::duration<double>(event.at).count();
+  if (event.source == EmulatorEvent::Source::injection) {
+    spdlog::warn("t={:.3f} s {} (node {}): fault injected: {}", t_s, joint, node, emulator::to_string(event.injected));
+    return;
+  }
+  const emulator::DriveEvent& e = event.drive;
+  switch (e.kind) {
+    case emulator::DriveEvent::Kind::boot_up:
+      spdlog::info("t={:.3f} s {} (node {}): boot-up", t_s, joint, node);
+      break;
+    case emulator::DriveEvent::Kind::nmt_state:
+      spdlog::info("t={:.3f} s {} (node {}): NMT {}", t_s, joint, node, canopen::to_string(e.nmt));
+      break;
+    case emulator::DriveEvent::Kind::cia402_state:
+      spdlog::info("t={:.3f} s {} (node {}): CiA 402 {}", t_s, joint, node, cia402::to_string(e.state));
+      break;
+    case emulator::DriveEvent::Kind::fault:
+      spdlog::warn("t={:.3f} s {} (node {}): FAULT, EMCY 0x{:04X} {}", t_s, joint, node, e.code,
+                   canopen::emcy_code_name(e.code));
+      break;
+    case emulator::DriveEvent::Kind::fault_reset:
+      spdlog::info("t={:.3f} s {} (node {}): fault reset, EMCY 0x0000", t_s, joint, node);
+      break;
+  }
+}
+
+int run_emulate(const EmulateOptions& options) {
+  EmulatorOptions emulator_options;
+  try {
+    emulator_options.nodes = parse_nodes(options.nodes);
+    for (const std::string& text : options.faults) emulator_options.faults.push_back(emulator::parse_fault_spec(text));
+  } catch (const std::invalid_argument& error) {
+    std::fprintf(stderr, "legbench emulate: %s\n", error.what());
+    return kExitBadInput;
+  }
+  emulator_options.lockstep = options.lockstep;
+  if (options.serve && !options.bus.starts_with(kVirtualScheme)) {
+    std::fprintf(stderr, "legbench emulate: --serve hosts a virtual hub and needs a virtual:PATH bus, not '%s'\n",
+                 options.bus.c_str());
+    return kExitBadInput;
+  }
+
+  // The leg and its hip motion: the scenario's, or the defaults (fixed socket, no ground).
+  plant::LegParameters leg;
+  std::unique_ptr<plant::HipMotionSource> hip = std::make_unique<plant::FixedHip>();
+  if (!options.scenario.empty()) {
+    const config::Scenario scenario = config::load_scenario(options.scenario);  // ConfigError: exit 2 in main
+    leg = scenario.parameters;
+    hip = std::make_unique<plant::HipTrajectory>(scenario.hip_motion());
+    emulator_options.physics.simulation = scenario.simulation_options();
+  }
+
+  StopSignals signals;  // before any thread
+  std::unique_ptr<can::VirtualHub> hub;
+  std::unique_ptr<can::Bus> bus;
+  std::unique_ptr<DriveEmulator> emulator;
+  try {
+    // The emulator first: it checks the fault specs against the nodes before anything touches a bus.
+    emulator = std::make_unique<DriveEmulator>(leg, config::default_drive_data(), *hip, emulator_options);
+    if (options.serve) {
+      can::VirtualHubOptions hub_options;
+      hub_options.socket_path = options.bus.substr(kVirtualScheme.size());
+      hub_options.pacing = !options.lockstep;  // lockstep: as fast as the master goes
+      hub = std::make_unique<can::VirtualHub>(hub_options);
+      hub->start();
+    }
+    bus = can::open_bus(options.bus);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "legbench emulate: %s\n", error.what());
+    return kExitBadInput;
+  }
+  spdlog::info("emulating knee, ankle_pf, ankle_ie as nodes {}, {}, {} on {}{} ({})", emulator_options.nodes[0].value(),
+               emulator_options.nodes[1].value(), emulator_options.nodes[2].value(), options.bus,
+               options.serve ? " (hub served here)" : "", options.lockstep ? "lockstep, virtual time" : "real time");
+  for (const emulator::FaultSpec& fault : emulator_options.faults) spdlog::info("fault planned: {}", fault.text);
+
+  emulator::RunnerOptions runner_options;
+  runner_options.on_event = log_event;
+  runner_options.on_message = [](std::string_view text) { spdlog::info("{}", text); };
+  EmulatorRunner runner(*emulator, *bus, runner_options);
+  if (runner.listening()) spdlog::info("runtime faults: `emulator fault SPEC` on the hub's control socket");
+
+  int exit_code = kExitOk;
+  for (;;) {
+    pollfd fd{signals.fd(), POLLIN, 0};
+    const int ready = ::poll(&fd, 1, kWatchMs);
+    if (ready > 0) {
+      const int signal_number = signals.take();
+      spdlog::info("stopping on {}", signal_number == SIGINT ? "SIGINT" : "SIGTERM");
+      break;
+    }
+    if (!runner.running()) {
+      spdlog::error("emulate: {}", runner.end_reason());
+      exit_code = kExitSafeStop;
+      break;
+    }
+  }
+  runner.stop();
+  spdlog::info("emulated {} SYNCs; {} frames received, {} sent, {} refused", emulator->sync_count(),
+               runner.frames_received(), runner.frames_sent(), runner.frames_refused());
+  if (hub) hub->stop();
+  return exit_code;
+}
+
+}  // namespace
+
+void register_emulate_command(CLI::App& app, CommandContext& context) {
+  auto options = std::make_shared<EmulateOptions>();
+  CLI::App* emulate = app.add_subcommand(
+      "emulate", "Emulate the three CiA 402 drives (knee, ankle_pf, ankle_ie) on a CAN bus, on the Simbody leg.");
+  emulate->add_option("--bus", options->bus, "The bus: virtual:PATH or socketcan:IF")->required();
+  emulate->add_option("--nodes", options->nodes, "Node-ids, JOINT=ID,... (default knee=1,ankle_pf=2,ankle_ie=3)");
+  emulate->add_option("--scenario", options->scenario,
+                      "A scenario file for the leg: its parameters, hip motion and ground (default: fixed hip)");
+  emulate->add_option("--fault", options->faults,
+                      "A fault to inject, JOINT_OR_NODE:KIND[@TIME_s] (repeatable); see below")
+      ->allow_extra_args(false);
+  emulate->add_flag("--lockstep", options->lockstep,
+                    "Virtual time: SYNC count x SYNC period (60C2h); deterministic, paced by the master");
+  emulate->add_flag("--serve", options->serve, "Host the virtual hub at PATH in this process (virtual: only)");
+  emulate->footer(
+      "Examples:\n"
+      "  legbench emulate --bus virtual:/tmp/legbench.sock --serve --lockstep\n"
+      "  legbench emulate --bus virtual:/tmp/legbench.sock --fault knee:following-error@1.5 --fault 2:silent@3\n"
+      "  legbench emulate --bus socketcan:vcan0 --nodes knee=4,ankle_pf=5,ankle_ie=6 --scenario scenarios/seed_swing.yaml\n"
+      "\n"
+      "The drives boot pre-operational with EPOS4-like factory PDOs, 1017h = 0 (no heartbeat) and 60C2h = 2 ms;\n"
+      "the master configures them by SDO. In lockstep the emulator's clock is the SYNC count, so the master's\n"
+      "SYNC paces everything (with --serve the hub then runs unpaced).\n"
+      "\n"
+      "Faults, JOINT_OR_NODE:KIND[@TIME_s] (time since the first SYNC; without it, at once):\n"
+      "  following-error   the joint is blocked by a brake until the drive's following-error check trips (8611h)\n"
+      "  heartbeat-loss    the drive stops hearing the master's heartbeat: 1016h times out (8130h)\n"
+      "  rpdo-timeout      the drive stops taking RPDOs: RPDO1's event timer 1400h:05 runs out (8250h)\n"
+      "  over-current      the bridge sticks at full voltage while enabled: over-current trip (2310h)\n"
+      "  over-temperature  the winding is heated past its limit; it cools, then a reset succeeds (4210h)\n"
+      "  silent            the node leaves the bus: sends nothing, hears nothing\n"
+      "  bus-off[=MS]      bus-off for MS ms (default 100), then EMCY 81FDh and Fault\n"
+      "At run time, on a virtual bus: send `emulator fault SPEC` to the hub's control socket PATH.ctl, e.g.\n"
+      "  echo 'emulator fault ankle_ie:over-temperature' | socat - UNIX-CONNECT:/tmp/legbench.sock.ctl,type=5\n"
+      "\n"
+      "Runs until SIGINT/SIGTERM (exit 0). Exit 2: bad flags, scenario or fault spec, or a bus that cannot be\n"
+      "opened; 3: the bus went away.");
+  emulate->callback([options, &context] { context.exit_code = run_emulate(*options); });
+}
+
+}  // namespace legbench::commands

@@ -1,0 +1,761 @@
+#include "drivers/master/canopen_master.h"
+
+#include <poll.h>
+
+#include <algorithm>
+#include <cstdarg>
+#include <cstdio>
+#include <stdexcept>
+#include <utility>
+
+#include "drivers/canopen/cob_id.h"
+#include "drivers/canopen/object_dictionary.h"
+#include "drivers/canopen/sdo_abort.h"
+
+namespace legbench::master {
+
+using namespace std::chrono_literals;
+using can::CanFrame;
+using canopen::AbortCode;
+using canopen::AbortOrigin;
+using canopen::CobFunction;
+using canopen::HeartbeatEvent;
+using canopen::NmtCommand;
+using canopen::NmtState;
+
+namespace {
+
+constexpr std::size_t kResultsKept = 256;
+constexpr unsigned kTpdo1 = 1;
+constexpr unsigned kTpdo2 = 2;
+
+// The CiA 301 text of an abort code without allocating (unknown codes get a fixed text).
+std::string_view abort_name(AbortCode code) {
+  return canopen::known_abort_code_name(code).value_or("abort code not defined by CiA 301");
+}
+
+// "generic, current" into `out`, without allocating.
+void error_register_names(std::uint8_t reg, char* out, std::size_t size) {
+  static constexpr std::pair<std::uint8_t, const char*> kBits[] = {
+      {canopen::kErrorRegisterGeneric, "generic"},         {canopen::kErrorRegisterCurrent, "current"},
+      {canopen::kErrorRegisterVoltage, "voltage"},         {canopen::kErrorRegisterTemperature, "temperature"},
+      {canopen::kErrorRegisterCommunication, "communication"}, {canopen::kErrorRegisterDeviceProfile, "device profile"},
+      {canopen::kErrorRegisterReserved, "reserved"},       {canopen::kErrorRegisterManufacturer, "manufacturer"},
+  };
+  std::size_t used = 0;
+  out[0] = '\0';
+  for (const auto& [bit, name] : kBits) {
+    if ((reg & bit) == 0) continue;
+    const int n = std::snprintf(out + used, size - used, "%s%s", used == 0 ? "" : ", ", name);
+    if (n < 0 || static_cast<std::size_t>(n) >= size - used) break;
+    used += static_cast<std::size_t>(n);
+  }
+  if (used == 0) std::snprintf(out, size, "none");
+}
+
+}  // namespace
+
+std::string_view to_string(NodeSetup setup) {
+  switch (setup) {
+    case NodeSetup::unknown: return "unknown";
+    case NodeSetup::booted: return "booted";
+    case NodeSetup::configuring: return "configuring";
+    case NodeSetup::configured: return "configured";
+    case NodeSetup::failed: return "failed";
+  }
+  return "unknown";
+}
+
+// ---- bus load --------------------------------------------------------------------------------
+
+canopen::BusLoadConfig bus_load_config(const MasterConfig& config) {
+  canopen::BusLoadConfig load;
+  load.bitrate_bps = config.bitrate_bps;
+  load.sync_period = config.sync_period;
+  load.master_node = config.master_node;
+  load.master_heartbeat_period = config.master_heartbeat_period;
+  load.sdo_frames_per_s = config.sdo_frames_per_s_allowance;
+  for (const NodeConfig& node : config.nodes) {
+    canopen::NodeLoad n{.node = node.node};
+    const CyclicPdoSet& pdos = node.pdos;
+    if (!pdos.rpdo1.empty()) {
+      n.pdos.push_back({.direction = canopen::PdoDirection::receive, .number = 1,
+                        .data_bytes = pdos.rpdo1.byte_length(), .transmission = canopen::SyncEvery{1}});
+    }
+    if (!pdos.tpdo1.empty()) {
+      n.pdos.push_back({.direction = canopen::PdoDirection::transmit, .number = 1,
+                        .data_bytes = pdos.tpdo1.byte_length(), .transmission = canopen::SyncEvery{1}});
+    }
+    if (!pdos.tpdo2.empty()) {
+      n.pdos.push_back({.direction = canopen::PdoDirection::transmit, .number = 2,
+                        .data_bytes = pdos.tpdo2.byte_length(),
+                        .transmission = canopen::SyncEvery{pdos.tpdo2_every_n}});
+    }
+    n.heartbeat_period = node.heartbeat_period;
+    load.nodes.push_back(std::move(n));
+  }
+  return load;
+}
+
+BusLoadCheck check_bus_load(const MasterConfig& config) {
+  BusLoadCheck check;
+  check.report = canopen::calculate_bus_load(bus_load_config(config));
+  check.within = check.report.within(config.bus_load_budget);
+  check.text = check.report.explain(config.bus_load_budget);
+  return check;
+}
+
+// ---- nodes -----------------------------------------------------------------------------------
+
+struct CanopenMaster::SdoRequest {
+  enum class Kind : std::uint8_t { download, upload, barrier };
+  Kind kind = Kind::download;
+  ObjectAddress object{};
+  std::vector<std::uint8_t> data{};
+  std::uint32_t ticket = 0;
+  std::uint32_t batch = 0;
+  SdoCallback callback{};
+};
+
+struct CanopenMaster::Node {
+  Node(const NodeConfig& node_config, const MasterConfig& master)
+      : config(node_config),
+        heartbeat(node_config.node, node_config.heartbeat_consumer_time),
+        sdo(node_config.node, master.sdo),
+        queue(master.sdo_queue_capacity) {
+    status.node = node_config.node;
+  }
+
+  NodeConfig config;
+  canopen::HeartbeatConsumer heartbeat;
+  canopen::SdoClient sdo;
+  can::FixedRing<SdoRequest> queue;
+  std::optional<SdoRequest> running{};
+  bool sdo_response_owed = false;
+  std::uint32_t failed_batch = 0;
+  std::uint32_t config_batch = 0;  // the batch of the latest configure_node
+  std::string failure{};  // why the configuration failed, for its event
+  NodeStatus status{};
+  std::array<std::int64_t, canopen::kPdoMaxEntries> rpdo1{};
+  std::array<std::int64_t, canopen::kPdoMaxEntries> tpdo1{};
+  std::array<std::int64_t, canopen::kPdoMaxEntries> tpdo2{};
+  bool tpdo1_owed = false;
+  bool tpdo2_owed = false;
+  bool tpdo1_since_start = false;  // RPDO1 waits for it: the first set-point is built from it
+  bool reported_missing_tpdo = false;
+  std::optional<std::uint64_t> tpdo2_phase{};  // SYNC count mod N of its TPDO2
+};
+
+CanopenMaster::CanopenMaster(can::Bus& bus, BusClock& clock, MasterConfig config)
+    : bus_(bus),
+      clock_(clock),
+      config_(std::move(config)),
+      bus_load_(check_bus_load(config_)),
+      sync_(config_.sync_period),
+      heartbeat_(config_.master_node, config_.master_heartbeat_period, NmtState::operational),
+      events_(config_.event_capacity),
+      results_(kResultsKept) {
+  for (const NodeConfig& node : config_.nodes) {
+    if (find(node.node) != nullptr) {
+      throw std::invalid_argument("CanopenMaster: node " + std::to_string(node.node.value()) + " configured twice");
+    }
+    if (node.node == config_.master_node) {
+      throw std::invalid_argument("CanopenMaster: node " + std::to_string(node.node.value()) +
+                                  " is the master's own node-id");
+    }
+    if (node.pdos.tpdo2_every_n < canopen::kPdoSynchronousCyclicMin ||
+        node.pdos.tpdo2_every_n > canopen::kPdoSynchronousCyclicMax) {
+      throw std::invalid_argument("CanopenMaster: node " + std::to_string(node.node.value()) +
+                                  ": tpdo2_every_n must be 1..240, not " + std::to_string(node.pdos.tpdo2_every_n));
+    }
+    nodes_.push_back(std::make_unique<Node>(node, config_));
+  }
+  for (SdoResult& result : results_) result.data.reserve(canopen::kSdoExpeditedMaxSize);
+}
+
+CanopenMaster::~CanopenMaster() = default;
+
+CanopenMaster::Node* CanopenMaster::find(NodeId node) {
+  for (auto& n : nodes_) {
+    if (n->config.node == node) return n.get();
+  }
+  return nullptr;
+}
+const CanopenMaster::Node* CanopenMaster::find(NodeId node) const {
+  for (const auto& n : nodes_) {
+    if (n->config.node == node) return n.get();
+  }
+  return nullptr;
+}
+CanopenMaster::Node& CanopenMaster::at(NodeId node) {
+  Node* n = find(node);
+  if (n == nullptr) throw std::out_of_range("CanopenMaster: node " + std::to_string(node.value()) + " is not configured");
+  return *n;
+}
+const CanopenMaster::Node& CanopenMaster::at(NodeId node) const {
+  const Node* n = find(node);
+  if (n == nullptr) throw std::out_of_range("CanopenMaster: node " + std::to_string(node.value()) + " is not configured");
+  return *n;
+}
+
+bool CanopenMaster::has_node(NodeId node) const { return find(node) != nullptr; }
+const NodeStatus& CanopenMaster::status(NodeId node) const { return at(node).status; }
+const CyclicPdoSet& CanopenMaster::pdos(NodeId node) const { return at(node).config.pdos; }
+
+std::span<std::int64_t> CanopenMaster::rpdo1_values(NodeId node) {
+  Node& n = at(node);
+  return {n.rpdo1.data(), n.config.pdos.rpdo1.size()};
+}
+std::span<const std::int64_t> CanopenMaster::tpdo1_values(NodeId node) const {
+  const Node& n = at(node);
+  return {n.tpdo1.data(), n.config.pdos.tpdo1.size()};
+}
+std::span<const std::int64_t> CanopenMaster::tpdo2_values(NodeId node) const {
+  const Node& n = at(node);
+  return {n.tpdo2.data(), n.config.pdos.tpdo2.size()};
+}
+
+void CanopenMaster::report(EventKind kind, std::uint8_t node, std::uint32_t code, const char* format, ...) {
+  MasterEvent event;
+  event.kind = kind;
+  event.node = node;
+  event.code = code;
+  event.time = clock_.now();
+  va_list args;
+  va_start(args, format);
+  event.set_text_v(format, args);
+  va_end(args);
+  events_.push(event);
+}
+
+bool CanopenMaster::send(const CanFrame& frame) {
+  const can::SendResult result = bus_.send(frame);
+  if (result.ok()) {
+    ++stats_.frames_sent;
+    return true;
+  }
+  ++stats_.send_failures;
+  const std::string_view status = can::to_string(result.status);
+  report(EventKind::send_failed, 0, static_cast<std::uint32_t>(result.status), "frame 0x%03X not sent: %.*s",
+         static_cast<unsigned>(frame.id()), static_cast<int>(status.size()), status.data());
+  return false;
+}
+
+// ---- the loop --------------------------------------------------------------------------------
+
+void CanopenMaster::service() {
+  for (std::size_t i = 0; i < config_.max_frames_per_service; ++i) {
+    CanFrame frame;
+    const can::ReceiveResult received = bus_.receive(frame, 0ns);
+    if (!received.ok()) break;
+    ++stats_.frames_received;
+    handle(frame);
+  }
+  check_timers();
+  for (auto& node : nodes_) pump_sdo(*node);
+}
+
+void CanopenMaster::handle(const CanFrame& frame) {
+  if (frame.is_error()) {
+    ++stats_.error_frames;
+    const can::ErrorState state = bus_.error_state();
+    if (state != bus_state_) {
+      const std::string_view from = can::to_string(bus_state_);
+      const std::string_view to = can::to_string(state);
+      report(EventKind::bus_error_state, 0, static_cast<std::uint32_t>(state), "bus %.*s -> %.*s",
+             static_cast<int>(from.size()), from.data(), static_cast<int>(to.size()), to.data());
+      bus_state_ = state;
+    }
+    return;
+  }
+  const canopen::CobIdInfo info = canopen::classify(frame);
+  const auto node_id = NodeId::from(info.node);
+  Node* node = node_id ? find(*node_id) : nullptr;
+  if (node == nullptr) {
+    ++stats_.ignored_frames;
+    return;
+  }
+  switch (info.function) {
+    case CobFunction::nmt_error_control: handle_heartbeat(*node, frame); break;
+    case CobFunction::emcy: handle_emcy(*node, frame); break;
+    case CobFunction::sdo_tx: handle_sdo(*node, frame); break;
+    case CobFunction::tpdo1: handle_tpdo(*node, kTpdo1, frame); break;
+    case CobFunction::tpdo2: handle_tpdo(*node, kTpdo2, frame); break;
+    default: ++stats_.ignored_frames; break;
+  }
+}
+
+void CanopenMaster::handle_heartbeat(Node& node, const CanFrame& frame) {
+  const std::uint8_t id = node.config.node.value();
+  if (!canopen::decode_heartbeat(frame)) {
+    ++stats_.malformed_frames;
+    report(EventKind::malformed_frame, id, frame.id(), "heartbeat frame that does not decode (length %zu)",
+           frame.length());
+    return;
+  }
+  const auto event = node.heartbeat.feed(frame, clock_.now());
+  if (!event) return;
+  const auto state_name = [](std::optional<NmtState> state) {
+    return state ? canopen::to_string(*state) : std::string_view("unknown");
+  };
+  switch (event->kind) {
+    case HeartbeatEvent::Kind::boot_up: {
+      // A boot-up in the middle of the configuration (a second one after power-on and our reset, or
+      // a node that reset itself) undoes what was written: abandon that batch and configure again.
+      if (node.status.setup == NodeSetup::configuring) {
+        node.failed_batch = node.config_batch;
+        node.status.setup = NodeSetup::booted;
+        report(EventKind::boot_up, id, 0, "boot-up during configuration: configuring it again");
+        (void)configure_node(node.config.node);
+        node.status.nmt_state = canopen::after_boot_up();
+        node.status.pdos_expected = false;
+        node.tpdo1_owed = node.tpdo2_owed = false;
+        node.tpdo2_phase.reset();
+        break;
+      }
+      const bool was_set_up = node.status.setup == NodeSetup::configured;
+      node.status.setup = NodeSetup::booted;
+      node.status.nmt_state = canopen::after_boot_up();
+      node.status.pdos_expected = false;
+      node.status.missing = false;
+      node.tpdo1_owed = node.tpdo2_owed = false;
+      node.tpdo2_phase.reset();
+      report(EventKind::boot_up, id, 0, was_set_up ? "boot-up: the node restarted and must be configured again"
+                                                   : "boot-up");
+      break;
+    }
+    case HeartbeatEvent::Kind::state_changed: {
+      node.status.nmt_state = event->state;
+      if (event->state != NmtState::operational) {
+        node.status.pdos_expected = false;
+        node.tpdo1_owed = node.tpdo2_owed = false;
+      }
+      const std::string_view to = state_name(event->state);
+      const std::string_view from = state_name(event->previous_state);
+      report(EventKind::nmt_state, id, event->state ? static_cast<std::uint32_t>(*event->state) : 0, "NMT %.*s -> %.*s",
+             static_cast<int>(from.size()), from.data(), static_cast<int>(to.size()), to.data());
+      break;
+    }
+    case HeartbeatEvent::Kind::resumed:
+      node.status.heartbeat_lost = false;
+      node.status.nmt_state = event->state;
+      report(EventKind::heartbeat_resumed, id, 0, "heartbeat resumed");
+      break;
+    case HeartbeatEvent::Kind::timeout:
+      break;  // reported by check()
+  }
+}
+
+void CanopenMaster::handle_emcy(Node& node, const CanFrame& frame) {
+  const std::uint8_t id = node.config.node.value();
+  const auto emcy = canopen::decode_emcy(frame);
+  if (!emcy) {
+    ++stats_.malformed_frames;
+    report(EventKind::malformed_frame, id, frame.id(), "EMCY frame that does not decode (length %zu)", frame.length());
+    return;
+  }
+  node.status.last_emcy = *emcy;
+  ++node.status.emcy_count;
+  const std::string_view name = canopen::emcy_code_name(emcy->error_code);
+  char reg[96];
+  error_register_names(emcy->error_register, reg, sizeof reg);
+  report(EventKind::emcy, id, emcy->error_code, "EMCY 0x%04X %.*s, error register 0x%02X (%s)",
+         static_cast<unsigned>(emcy->error_code), static_cast<int>(name.size()), name.data(),
+         static_cast<unsigned>(emcy->error_register), reg);
+}
+
+void CanopenMaster::handle_sdo(Node& node, const CanFrame& frame) {
+  const auto now = clock_.now();
+  const canopen::SdoClientEvent event = node.sdo.on_frame(frame, now);
+  if (std::holds_alternative<canopen::SdoIgnored>(event)) {
+    ++stats_.ignored_frames;  // no transfer running: a late answer to one that timed out
+    return;
+  }
+  node.sdo_response_owed = false;
+  mark_answering(node);
+  if (const auto* next = std::get_if<canopen::SdoSend>(&event)) {
+    if (send(next->frame)) node.sdo_response_owed = true;
+    return;
+  }
+  SdoResult result;
+  result.node = node.config.node;
+  if (const auto* done = std::get_if<canopen::SdoCompleted>(&event)) {
+    result.object = done->object;
+    result.ok = true;
+    result.data = done->data;
+  } else if (const auto* aborted = std::get_if<canopen::SdoAborted>(&event)) {
+    if (aborted->frame) send(*aborted->frame);
+    result.object = aborted->object;
+    result.abort = aborted->code;
+    result.origin = aborted->origin;
+  }
+  finish_sdo(node, std::move(result));
+}
+
+void CanopenMaster::handle_tpdo(Node& node, unsigned number, const CanFrame& frame) {
+  const std::uint8_t id = node.config.node.value();
+  const canopen::PdoMapping& mapping = number == kTpdo1 ? node.config.pdos.tpdo1 : node.config.pdos.tpdo2;
+  if (mapping.empty()) {
+    ++stats_.ignored_frames;
+    return;
+  }
+  const auto values = mapping.unpack(frame);
+  if (!values) {
+    ++stats_.malformed_frames;
+    report(EventKind::pdo_error, id, number, "TPDO%u does not unpack: %s (length %zu)", number,
+           values.error().kind == canopen::PdoErrorKind::payload_too_short ? "shorter than mapped" : "not a data frame",
+           frame.length());
+    return;
+  }
+  auto& store = number == kTpdo1 ? node.tpdo1 : node.tpdo2;
+  std::copy(values->span().begin(), values->span().end(), store.begin());
+  if (number == kTpdo1) {
+    ++node.status.tpdo1_received;
+    node.status.sync_of_last_tpdo1 = syncs_;
+    node.tpdo1_owed = false;
+    node.tpdo1_since_start = true;
+  } else {
+    ++node.status.tpdo2_received;
+    // A node sends TPDO1 and TPDO2 after the same SYNC, TPDO1 first (the lower identifier wins
+    // arbitration; one sender's frames keep their order): this TPDO2 belongs to the SYNC of the
+    // node's last TPDO1, even when it is read only after the next SYNC went out.
+    if (!node.tpdo2_phase) node.tpdo2_phase = node.status.sync_of_last_tpdo1 % node.config.pdos.tpdo2_every_n;
+    node.tpdo2_owed = false;
+  }
+  if (!node.tpdo1_owed && !node.tpdo2_owed) node.reported_missing_tpdo = false;
+  mark_answering(node);
+}
+
+void CanopenMaster::mark_answering(Node& node) {
+  if (!node.status.missing) return;
+  node.status.missing = false;
+  report(EventKind::node_answering, node.config.node.value(), 0, "answers again");
+}
+
+void CanopenMaster::check_timers() {
+  const auto now = clock_.now();
+  for (auto& node : nodes_) {
+    if (const auto timeout = node->heartbeat.check(now)) {
+      node->status.heartbeat_lost = true;
+      report(EventKind::heartbeat_lost, node->config.node.value(), 0, "no heartbeat within %.1f ms",
+             static_cast<double>(node->config.heartbeat_consumer_time.count()) * 1e-6);
+    }
+    if (auto aborted = node->sdo.check_timeout(now)) {
+      if (aborted->frame) send(*aborted->frame);
+      node->sdo_response_owed = false;
+      SdoResult result;
+      result.node = node->config.node;
+      result.object = aborted->object;
+      result.abort = aborted->code;
+      result.origin = aborted->origin;
+      finish_sdo(*node, std::move(result));
+    }
+  }
+  if (config_.master_heartbeat_period > 0ns) {
+    if (const auto beat = heartbeat_.due(now)) send(*beat);
+  }
+}
+
+void CanopenMaster::pump_sdo(Node& node) {
+  while (!node.running && !node.sdo.busy() && !node.queue.empty()) {
+    SdoRequest request = node.queue.front();
+    node.queue.pop();
+    const bool batch_failed = request.batch != 0 && request.batch == node.failed_batch;
+    if (request.kind == SdoRequest::Kind::barrier || batch_failed) {
+      SdoResult result;
+      result.ticket = request.ticket;
+      result.node = node.config.node;
+      result.object = request.object;
+      result.ok = !batch_failed;
+      result.origin = AbortOrigin::client;
+      if (request.callback) request.callback(result);
+      results_[results_next_] = std::move(result);
+      results_next_ = (results_next_ + 1) % results_.size();
+      continue;
+    }
+    const auto now = clock_.now();
+    auto frame = request.kind == SdoRequest::Kind::download
+                     ? node.sdo.start_download(request.object, request.data, now)
+                     : node.sdo.start_upload(request.object, now);
+    if (!frame) continue;  // cannot happen: the client is idle and the data fits
+    node.running = std::move(request);
+    node.sdo_response_owed = send(*frame);
+  }
+}
+
+void CanopenMaster::finish_sdo(Node& node, SdoResult result) {
+  if (!node.running) return;
+  SdoRequest request = std::move(*node.running);
+  node.running.reset();
+  result.ticket = request.ticket;
+  if (!result.ok) {
+    const std::string object = canopen::to_string(result.object);
+    const std::string_view name = abort_name(result.abort);
+    report(EventKind::sdo_abort, node.config.node.value(), canopen::value_of(result.abort),
+           "SDO %s %s aborted by the %s: 0x%08X %.*s", request.kind == SdoRequest::Kind::upload ? "read" : "write",
+           object.c_str(), result.origin == AbortOrigin::server ? "drive" : "master",
+           static_cast<unsigned>(canopen::value_of(result.abort)), static_cast<int>(name.size()), name.data());
+    if (request.batch != 0) {
+      node.failed_batch = request.batch;
+      if (node.failure.empty()) {
+        node.failure = "SDO " + object + ": " + std::string(name);
+      }
+    }
+  }
+  if (request.callback) request.callback(result);
+  results_[results_next_] = std::move(result);
+  results_next_ = (results_next_ + 1) % results_.size();
+}
+
+void CanopenMaster::send_rpdos() {
+  for (auto& node : nodes_) {
+    if (!node->status.pdos_expected || !node->tpdo1_since_start || node->config.pdos.rpdo1.empty()) continue;
+    const canopen::PdoMapping& mapping = node->config.pdos.rpdo1;
+    const auto payload = mapping.pack(std::span<const std::int64_t>(node->rpdo1.data(), mapping.size()));
+    if (!payload) {
+      report(EventKind::pdo_error, node->config.node.value(), 1, "RPDO1 not sent: value %zu out of range of its type",
+             payload.error().entry);
+      continue;
+    }
+    send(CanFrame::data(canopen::kCobIdRpdo1Base + node->config.node.value(), can::IdFormat::standard,
+                        payload->span()));
+  }
+}
+
+void CanopenMaster::check_owed_tpdos() {
+  for (auto& node : nodes_) {
+    if (!node->tpdo1_owed && !node->tpdo2_owed) continue;
+    ++node->status.tpdo_missed;
+    node->status.missing = true;  // cleared, with a node_answering event, by its next TPDO
+    if (!node->reported_missing_tpdo) {
+      node->reported_missing_tpdo = true;
+      report(EventKind::missing_tpdo, node->config.node.value(), node->tpdo1_owed ? kTpdo1 : kTpdo2,
+             "TPDO%u of SYNC %llu did not arrive before the next SYNC", node->tpdo1_owed ? kTpdo1 : kTpdo2,
+             static_cast<unsigned long long>(syncs_));
+    }
+    node->tpdo1_owed = node->tpdo2_owed = false;
+  }
+}
+
+void CanopenMaster::send_sync() {
+  check_owed_tpdos();
+  send(sync_.next());
+  ++syncs_;
+  ++stats_.syncs;
+  clock_.on_sync(config_.sync_period);
+  for (auto& node : nodes_) {
+    if (!node->status.pdos_expected) continue;
+    node->tpdo1_owed = !node->config.pdos.tpdo1.empty();
+    node->tpdo2_owed = !node->config.pdos.tpdo2.empty() && node->tpdo2_phase &&
+                       syncs_ % node->config.pdos.tpdo2_every_n == *node->tpdo2_phase;
+  }
+}
+
+void CanopenMaster::cycle() {
+  service();
+  send_rpdos();
+  send_sync();
+}
+
+bool CanopenMaster::owes_answer(const Node& node) const {
+  return !node.status.missing && (node.tpdo1_owed || node.tpdo2_owed || node.sdo_response_owed);
+}
+
+bool CanopenMaster::lockstep_cycle() {
+  cycle();
+  const auto deadline = std::chrono::steady_clock::now() + config_.lockstep_guard;
+  for (;;) {
+    service();
+    const bool waiting = std::any_of(nodes_.begin(), nodes_.end(), [this](const auto& n) { return owes_answer(*n); });
+    if (!waiting) return true;
+    const auto left = deadline - std::chrono::steady_clock::now();
+    if (left <= 0ns) break;
+    const auto left_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+    const timespec timeout{static_cast<time_t>(left_ns / 1'000'000'000), static_cast<long>(left_ns % 1'000'000'000)};
+    pollfd fd{bus_.poll_fd(), POLLIN, 0};
+    ::ppoll(&fd, 1, &timeout, nullptr);
+  }
+  ++stats_.lockstep_waits_timed_out;
+  for (auto& node : nodes_) {
+    if (!owes_answer(*node)) continue;
+    node->status.missing = true;
+    const char* what = node->tpdo1_owed ? "TPDO1" : node->tpdo2_owed ? "TPDO2" : "SDO response";
+    report(EventKind::missing_tpdo, node->config.node.value(), node->tpdo1_owed ? kTpdo1 : node->tpdo2_owed ? kTpdo2 : 0,
+           "%s of SYNC %llu missing after the %.0f ms lockstep guard; not waited for until the node answers", what,
+           static_cast<unsigned long long>(syncs_),
+           static_cast<double>(std::chrono::duration_cast<std::chrono::milliseconds>(config_.lockstep_guard).count()));
+    if (node->tpdo1_owed || node->tpdo2_owed) ++node->status.tpdo_missed;
+    node->tpdo1_owed = node->tpdo2_owed = false;
+    node->reported_missing_tpdo = true;
+  }
+  return false;
+}
+
+// ---- NMT -------------------------------------------------------------------------------------
+
+namespace {
+bool stops_pdos(NmtCommand command) { return command != NmtCommand::start_remote_node; }
+}  // namespace
+
+void CanopenMaster::nmt(NmtCommand command, NodeId node) {
+  Node& n = at(node);
+  send(canopen::encode_nmt(command, node));
+  if (command == NmtCommand::start_remote_node) {
+    n.status.pdos_expected = n.status.setup == NodeSetup::configured;
+    n.tpdo2_phase.reset();  // the node counts SYNCs anew
+    n.tpdo1_since_start = false;
+  } else if (stops_pdos(command)) {
+    n.status.pdos_expected = false;
+    n.tpdo1_owed = n.tpdo2_owed = false;
+  }
+}
+
+void CanopenMaster::nmt_all(NmtCommand command) {
+  send(canopen::encode_nmt_all(command));
+  for (auto& n : nodes_) {
+    if (command == NmtCommand::start_remote_node) {
+      n->status.pdos_expected = n->status.setup == NodeSetup::configured;
+      n->tpdo2_phase.reset();
+      n->tpdo1_since_start = false;
+    } else {
+      n->status.pdos_expected = false;
+      n->tpdo1_owed = n->tpdo2_owed = false;
+    }
+  }
+}
+
+// ---- SDO -------------------------------------------------------------------------------------
+
+std::uint32_t CanopenMaster::enqueue(NodeId node, SdoRequest request) {
+  Node* n = find(node);
+  if (n == nullptr) return 0;
+  if (n->queue.full()) {
+    report(EventKind::sdo_abort, node.value(), canopen::value_of(AbortCode::out_of_memory),
+           "SDO queue full (%zu requests): request for %s refused", n->queue.capacity(),
+           canopen::to_string(request.object).c_str());
+    return 0;
+  }
+  request.ticket = ++last_ticket_;
+  const std::uint32_t ticket = request.ticket;
+  n->queue.push(std::move(request));
+  return ticket;
+}
+
+std::uint32_t CanopenMaster::sdo_write(NodeId node, ObjectAddress object, std::span<const std::uint8_t> data,
+                                       SdoCallback callback, std::uint32_t batch) {
+  return enqueue(node, SdoRequest{.kind = SdoRequest::Kind::download, .object = object,
+                                  .data = {data.begin(), data.end()}, .batch = batch, .callback = std::move(callback)});
+}
+
+std::uint32_t CanopenMaster::sdo_read(NodeId node, ObjectAddress object, SdoCallback callback, std::uint32_t batch) {
+  return enqueue(node, SdoRequest{.kind = SdoRequest::Kind::upload, .object = object, .batch = batch,
+                                  .callback = std::move(callback)});
+}
+
+std::uint32_t CanopenMaster::sdo_barrier(NodeId node, SdoCallback callback, std::uint32_t batch) {
+  return enqueue(node, SdoRequest{.kind = SdoRequest::Kind::barrier, .batch = batch, .callback = std::move(callback)});
+}
+
+std::optional<SdoResult> CanopenMaster::sdo_result(std::uint32_t ticket) const {
+  if (ticket == 0) return std::nullopt;
+  for (const SdoResult& result : results_) {
+    if (result.ticket == ticket) return result;
+  }
+  return std::nullopt;
+}
+
+bool CanopenMaster::sdo_idle(NodeId node) const {
+  const Node& n = at(node);
+  return !n.running && n.queue.empty() && !n.sdo.busy();
+}
+
+bool CanopenMaster::sdo_idle() const {
+  return std::all_of(nodes_.begin(), nodes_.end(), [this](const auto& n) { return sdo_idle(n->config.node); });
+}
+
+// ---- configuration ---------------------------------------------------------------------------
+
+canopen::Result<void, std::string> CanopenMaster::configure_node(NodeId node) {
+  Node& n = at(node);
+  const std::uint8_t id = node.value();
+  if (!bus_load_.within) {
+    report(EventKind::bus_load, id, 0, "%s", bus_load_.text.c_str());
+    return canopen::fail("the configuration does not fit the bus:\n" + bus_load_.text);
+  }
+  const std::uint32_t batch = new_batch();
+  n.config_batch = batch;
+  n.status.setup = NodeSetup::configuring;
+  n.failure.clear();
+  if (n.config.check_identity) {
+    struct Check {
+      ObjectAddress object;
+      std::optional<std::uint32_t> expected;
+      std::uint32_t NodeStatus::*field;
+      const char* what;
+    };
+    const Check checks[] = {
+        {{canopen::od::kDeviceType, 0}, n.config.expected_device_type, &NodeStatus::device_type, "device type"},
+        {{canopen::od::kIdentity, canopen::od::kIdentityVendorId}, n.config.expected_vendor_id, &NodeStatus::vendor_id,
+         "vendor-id"},
+        {{canopen::od::kIdentity, canopen::od::kIdentityProductCode}, n.config.expected_product_code,
+         &NodeStatus::product_code, "product code"},
+    };
+    for (const Check& check : checks) {
+      sdo_read(node, check.object, [this, &n, check, batch](const SdoResult& result) {
+        if (!result.ok) return;
+        const auto value = canopen::read_le<std::uint32_t>(result.data);
+        if (value) n.status.*check.field = *value;
+        if (check.expected && (!value || *value != *check.expected)) {
+          const std::string object = canopen::to_string(check.object);
+          report(EventKind::identity_mismatch, n.config.node.value(), value.value_or(0),
+                 "%s %s is 0x%08X (%zu bytes), expected 0x%08X", object.c_str(), check.what,
+                 static_cast<unsigned>(value.value_or(0)), result.data.size(), static_cast<unsigned>(*check.expected));
+          n.failed_batch = batch;
+          if (n.failure.empty()) n.failure = std::string("identity: ") + check.what + " differs";
+        }
+      }, batch);
+    }
+  }
+  const auto heartbeat_ms = static_cast<std::uint16_t>(std::clamp<std::int64_t>(n.config.heartbeat_period.count(), 0, 0xFFFF));
+  sdo_write_value(node, {canopen::od::kProducerHeartbeatTime, 0}, heartbeat_ms, {}, batch);
+  if (n.config.master_heartbeat_consumer_time.count() > 0) {
+    const auto consumer_ms =
+        static_cast<std::uint16_t>(std::clamp<std::int64_t>(n.config.master_heartbeat_consumer_time.count(), 1, 0xFFFF));
+    sdo_write_value(node, {canopen::od::kConsumerHeartbeatTime, 1},
+                    canopen::od::consumer_heartbeat_entry(config_.master_node.value(), consumer_ms), {}, batch);
+  }
+  if (n.config.configure_pdos) {
+    for (const canopen::SdoWrite& write : configuration_writes(node, n.config.pdos)) {
+      sdo_write(node, write.object, write.data.span(), {}, batch);
+    }
+  }
+  sdo_barrier(node, [this, &n, batch](const SdoResult& result) {
+    if (batch != n.config_batch) return;  // abandoned for a newer configuration (boot-up meanwhile)
+    if (result.ok) {
+      n.status.setup = NodeSetup::configured;
+      report(EventKind::configured, n.config.node.value(), 0, "configured: identity, heartbeat %lld ms, PDOs",
+             static_cast<long long>(n.config.heartbeat_period.count()));
+    } else {
+      n.status.setup = NodeSetup::failed;
+      report(EventKind::configuration_failed, n.config.node.value(), 0, "configuration failed: %s", n.failure.c_str());
+    }
+  }, batch);
+  return {};
+}
+
+canopen::Result<void, std::string> CanopenMaster::configure_all() {
+  for (auto& n : nodes_) {
+    auto result = configure_node(n->config.node);
+    if (!result) return result;
+  }
+  return {};
+}
+
+bool CanopenMaster::configured(NodeId node) const { return at(node).status.setup == NodeSetup::configured; }
+
+bool CanopenMaster::all_configured() const {
+  return std::all_of(nodes_.begin(), nodes_.end(),
+                     [](const auto& n) { return n->status.setup == NodeSetup::configured; });
+}
+
+}  // namespace legbench::master

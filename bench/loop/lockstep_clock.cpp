@@ -1,0 +1,31 @@
+#include "bench/loop/lockstep_clock.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace legbench::loop {
+
+LockstepClock::LockstepClock(std::chrono::nanoseconds period, std::int64_t origin_ns)
+    : period_(period), origin_ns_(origin_ns), now_ns_(origin_ns) {
+  if (period_.count() <= 0) {
+    throw std::invalid_argument("lockstep clock: the period must be positive (got " +
+                                std::to_string(period_.count()) + " ns)");
+  }
+}
+
+CycleTiming LockstepClock::wait_next_cycle() {
+  // The first call begins cycle 0 at the origin; every later one advances exactly one period.
+  if (started_) {
+    ++cycle_;
+  }
+  started_ = true;
+  now_ns_ = origin_ns_ + static_cast<std::int64_t>(cycle_) * period_.count();
+
+  CycleTiming timing;
+  timing.cycle = cycle_;
+  timing.deadline_ns = now_ns_;
+  timing.woke_ns = now_ns_;
+  return timing;
+}
+
+}  // namespace legbench::loop

@@ -1,0 +1,75 @@
+#pragma once
+// DdsRecorder: subscribes to every legbench telemetry topic (dds_topics.h) on a domain and turns
+// what arrives back into the C++ samples of telemetry_sample.h, kept in memory in arrival order.
+// Tests use it now; the dashboard and a file recorder build on it later.
+//
+//   DdsRecorder recorder({.domain_id = 0, .run_id = "bench1-20261214T0300Z"});  // "" = every run
+//   recorder.wait_until([](const DdsRecorder& r) { return r.joint_states().size() >= 5000; }, 10s);
+//   for (const auto& js : recorder.joint_states()) use(js.seq, js.sample.joints[0]);
+//
+// Its readers are reliable and keep-all, with the topic's durability: transient-local for Event,
+// RunStatus and AcceptanceResult, so a recorder started late still gets what the writers keep. It
+// does not own a thread: poll() (or wait_until(), which polls) takes the samples on the caller's
+// thread, which must call it often enough — Cyclone holds what arrives in between (keep-all).
+// Setup failures throw TelemetryError (dds_entities.h) with Cyclone's reason.
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench/telemetry/dds_topics.h"
+#include "bench/telemetry/telemetry_sample.h"
+
+namespace legbench::telemetry {
+
+template <typename T>
+struct Received {
+  std::string run_id;
+  std::uint64_t seq = 0;  // JointState's sequence number; 0 for the other topics
+  T sample;
+};
+
+struct DdsRecorderOptions {
+  std::uint32_t domain_id = 0;
+  std::string run_id;  // keep only this run's samples; empty: every run's
+};
+
+class DdsRecorder {
+ public:
+  explicit DdsRecorder(DdsRecorderOptions options);
+  DdsRecorder(const DdsRecorder&) = delete;
+  DdsRecorder& operator=(const DdsRecorder&) = delete;
+  ~DdsRecorder();
+
+  // Takes everything that has arrived, without waiting. Returns how many samples it kept.
+  std::size_t poll();
+  // Polls, waiting for data in between, until done(*this) or the timeout; false on timeout.
+  bool wait_until(const std::function<bool(const DdsRecorder&)>& done, std::chrono::nanoseconds timeout);
+  // Waits until at least `writers` writers match the reader of `topic`; false on timeout.
+  bool wait_for_writers(Topic topic, std::size_t writers, std::chrono::nanoseconds timeout);
+
+  const std::vector<Received<JointStateSample>>& joint_states() const { return joint_states_; }
+  const std::vector<Received<DriveStatusSample>>& drive_statuses() const { return drive_statuses_; }
+  const std::vector<Received<ContactSample>>& contacts() const { return contacts_; }
+  const std::vector<Received<EventSample>>& events() const { return events_; }
+  const std::vector<Received<RunStatusSample>>& run_statuses() const { return run_statuses_; }
+  const std::vector<Received<AcceptanceResultSample>>& acceptance_results() const { return acceptance_results_; }
+  void clear();
+
+ private:
+  struct Dds;  // the Cyclone entities (dds_recorder.cpp)
+
+  DdsRecorderOptions options_;
+  std::unique_ptr<Dds> dds_;
+  std::vector<Received<JointStateSample>> joint_states_;
+  std::vector<Received<DriveStatusSample>> drive_statuses_;
+  std::vector<Received<ContactSample>> contacts_;
+  std::vector<Received<EventSample>> events_;
+  std::vector<Received<RunStatusSample>> run_statuses_;
+  std::vector<Received<AcceptanceResultSample>> acceptance_results_;
+};
+
+}  // namespace legbench::telemetry

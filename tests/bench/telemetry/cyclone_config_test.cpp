@@ -1,0 +1,86 @@
+// ensure_cyclone_config: the loopback config when CYCLONEDDS_URI is unset, the user's when set.
+
+#include "bench/telemetry/cyclone_config.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using namespace legbench::telemetry;
+
+// Restores CYCLONEDDS_URI as it was before the test.
+class CycloneUriTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (const char* value = std::getenv(kCycloneUriVariable)) saved_ = value;
+  }
+  void TearDown() override {
+    if (saved_) {
+      ::setenv(kCycloneUriVariable, saved_->c_str(), 1);
+    } else {
+      ::unsetenv(kCycloneUriVariable);
+    }
+  }
+  std::optional<std::string> saved_;
+};
+
+TEST_F(CycloneUriTest, UnsetVariablePointsAtTheLoopbackConfig) {
+  ::unsetenv(kCycloneUriVariable);
+  const CycloneConfig config = ensure_cyclone_config();
+  EXPECT_EQ(config.source, CycloneConfigSource::loopback);
+  const std::filesystem::path file = find_loopback_config();
+  ASSERT_FALSE(file.empty());
+  EXPECT_EQ(file.filename(), kLoopbackConfigFileName);
+  EXPECT_EQ(config.uri, "file://" + file.string());
+  const char* value = std::getenv(kCycloneUriVariable);
+  ASSERT_NE(value, nullptr);
+  EXPECT_EQ(std::string(value), config.uri);
+  // And it is the loopback config: unicast on lo, no multicast.
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("<NetworkInterface name=\"lo\"/>"), std::string::npos);
+  EXPECT_NE(text.str().find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+  EXPECT_NE(text.str().find("<Peer address=\"127.0.0.1\"/>"), std::string::npos);
+}
+
+TEST_F(CycloneUriTest, UsersSettingWins) {
+  const std::string user = "file:///etc/lab-cyclonedds.xml";
+  ::setenv(kCycloneUriVariable, user.c_str(), 1);
+  const CycloneConfig config = ensure_cyclone_config();
+  EXPECT_EQ(config.source, CycloneConfigSource::user);
+  EXPECT_EQ(config.uri, user);
+  EXPECT_EQ(std::string(std::getenv(kCycloneUriVariable)), user);
+}
+
+TEST_F(CycloneUriTest, AnEmptyUserSettingAlsoWins) {
+  // An empty CYCLONEDDS_URI is how a user asks for Cyclone's built-in defaults.
+  ::setenv(kCycloneUriVariable, "", 1);
+  EXPECT_EQ(ensure_cyclone_config().source, CycloneConfigSource::user);
+  EXPECT_EQ(std::string(std::getenv(kCycloneUriVariable)), "");
+}
+
+}  // namespace
+
+namespace {
+
+TEST(LoopbackConfigFile, TheBuildPutsACopyBesideTheLegbenchBinary) {
+  // LEGBENCH_CLI (tests/support) is the built `legbench`; find_loopback_config() looks beside it first.
+  const std::filesystem::path copy = std::filesystem::path(LEGBENCH_CLI).parent_path() / kLoopbackConfigFileName;
+  const std::filesystem::path source = std::filesystem::path(LEGBENCH_SOURCE_DIR) / "bench/telemetry" / kLoopbackConfigFileName;
+  ASSERT_TRUE(std::filesystem::is_regular_file(copy)) << copy;
+  std::ifstream a(copy), b(source);
+  std::stringstream ta, tb;
+  ta << a.rdbuf();
+  tb << b.rdbuf();
+  EXPECT_EQ(ta.str(), tb.str());
+}
+
+}  // namespace

@@ -14,10 +14,18 @@ namespace legbench::config { extern const char* const kEmbeddedDriveData; const 
 " @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/plant/params/drives.yaml)
 
+add_subdirectory(loop)
+
+add_subdirectory(telemetry)
+
 add_library(legbench_bench STATIC ${legbench_bench_sources} ${drive_data_cpp})
 target_include_directories(legbench_bench PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(legbench_bench PUBLIC legbench_plant legbench_can legbench_cia402 yaml-cpp spdlog::spdlog CLI11::CLI11
-                      nlohmann_json::nlohmann_json PRIVATE legbench_warnings)
+target_link_libraries(legbench_bench PUBLIC legbench_plant legbench_can legbench_cia402 legbench_loop yaml-cpp spdlog::spdlog CLI11::CLI11
+                      nlohmann_json::nlohmann_json legbench_telemetry PRIVATE legbench_warnings)
+# `legbench emulate` runs the drive emulator (drivers/emulator).
+target_link_libraries(legbench_bench PUBLIC legbench_emulator)
+# `legbench run`: the CANopen master and the hip robot's clock (drivers/master, drivers/hip).
+target_link_libraries(legbench_bench PUBLIC legbench_master legbench_hip)
 target_compile_definitions(legbench_bench PUBLIC LEGBENCH_VERSION="${PROJECT_VERSION}")
 
 add_executable(legbench_cli main.cpp)

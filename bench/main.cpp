@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   CommandContext context;
   register_plant_command(app, context);
   register_bus_command(app, context);
+  register_emulate_command(app, context);
+  register_run_command(app, context);
 
   try {
     app.parse(argc, argv);

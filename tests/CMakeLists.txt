@@ -28,6 +28,7 @@ legbench_test_folder(support_tests support)
 legbench_test_folder(plant_tests plant legbench_plant)
 legbench_test_folder(bench_tests bench legbench_bench)
 legbench_test_folder(run_tests bench/run legbench_bench)
+legbench_test_folder(loop_tests bench/loop legbench_loop)
 if(TARGET legbench_can)
   legbench_test_folder(can_tests drivers/can legbench_can)
 
@@ -57,7 +58,13 @@ if(TARGET legbench_cia402)
   legbench_test_folder(cia402_tests drivers/cia402 legbench_cia402)
 endif()
 if(TARGET legbench_emulator)
-  legbench_test_folder(emulator_tests drivers/emulator legbench_emulator)
+  # legbench_bench for the drive data (config::default_drive_data(): plant/params/drives.yaml, built in).
+  legbench_test_folder(emulator_tests drivers/emulator legbench_emulator legbench_bench)
+endif()
+# The master's tests include the integration with the drive emulator (master_emulator_test.cpp),
+# hence the emulator and the drive data (bench/config) in the link.
+if(TARGET legbench_master AND TARGET legbench_emulator)
+  legbench_test_folder(master_tests drivers/master legbench_master legbench_emulator legbench_bench)
 endif()
 
 if(TARGET legbench_hip)
@@ -65,6 +72,7 @@ if(TARGET legbench_hip)
 endif()
 
 legbench_test_folder(idl_tests idl legbench_idl)
+legbench_test_folder(telemetry_tests bench/telemetry legbench_telemetry)
 
 if(LEGBENCH_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -78,4 +86,9 @@ endif()
 # The CAN benchmarks (can_benchmark.cpp) need the CAN library.
 if(TARGET legbench_can AND TARGET legbench_benchmarks)
   target_link_libraries(legbench_benchmarks PRIVATE legbench_can)
+endif()
+
+# The master benchmarks (master_benchmark.cpp) need the master library.
+if(TARGET legbench_master AND TARGET legbench_benchmarks)
+  target_link_libraries(legbench_benchmarks PRIVATE legbench_master)
 endif()

@@ -21,5 +21,9 @@ struct CommandContext {
 void register_plant_command(CLI::App& app, CommandContext& context);
 // `legbench bus serve|record|replay` (bus_command.cpp).
 void register_bus_command(CLI::App& app, CommandContext& context);
+// `legbench emulate` (emulate_command.cpp).
+void register_emulate_command(CLI::App& app, CommandContext& context);
+// `legbench run` (run_command.cpp): the bench daemon.
+void register_run_command(CLI::App& app, CommandContext& context);
 
 }  // namespace legbench::commands

@@ -10,7 +10,6 @@ using plant::kJointCount;
 using plant::kJointNames;
 
 void RunStatistics::add_tracking(const plant::JointVector& target_rad, const plant::JointVector& actual_rad) noexcept {
-  ++gait_cycles;
   for (int j = 0; j < kJointCount; ++j) {
     const double error = std::abs(target_rad[j] - actual_rad[j]);
     // NaN counts as the worst error there is.

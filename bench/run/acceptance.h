@@ -25,7 +25,7 @@ namespace legbench::bench {
 struct RunStatistics {
   plant::JointVector max_following_error_rad = plant::JointVector::Zero();
   plant::JointVector max_current_A = plant::JointVector::Zero();
-  std::uint64_t gait_cycles = 0;    // loop cycles in the gait phase
+  std::uint64_t gait_cycles = 0;    // loop cycles in the gait phase (counted by the loop)
   std::uint64_t faults = 0;         // EMCY errors + drive faults
   std::uint64_t overruns = 0;
   std::uint64_t telemetry_loss = 0;

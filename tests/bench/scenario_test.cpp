@@ -104,9 +104,9 @@ TEST(ScenarioErrors, EmptyFileIsNotAMap) {
 
 TEST(ScenarioErrors, UnknownTopLevelKeyWithoutCloseMatchListsTheKnownKeys) {
   TempFiles files;
-  const std::string path = files.write("x.yaml", kJoints + "acceptance: {}\n");
-  EXPECT_EQ(load_error(path), path + ":7:1: acceptance: unknown key 'acceptance' (known keys: name, cycle_s, cycles, "
-                                     "sample_period_s, trajectory, hip, contact, parameters)");
+  const std::string path = files.write("x.yaml", kJoints + "operator: {}\n");
+  EXPECT_EQ(load_error(path), path + ":7:1: operator: unknown key 'operator' (known keys: name, cycle_s, cycles, "
+                                     "sample_period_s, trajectory, hip, contact, parameters, acceptance)");
 }
 
 TEST(ScenarioErrors, UnknownKeysAreCaughtAtEveryLevel) {

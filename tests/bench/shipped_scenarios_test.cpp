@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "bench/config/scenario.h"
+#include "plant/hip_trajectory.h"
 #include "plant/kinematics.h"
 #include "plant/leg_model.h"
 #include "tests/support/run_command.h"
@@ -59,13 +60,14 @@ SoleContact sole_at(const Scenario& scenario, const legbench::plant::LegModel& m
   return {frames.world_from[3] * contact.heel_center_frame3_m, frames.world_from[3] * contact.toe_center_frame3_m};
 }
 
-// From foot flat (10 % of the cycle) to the lift (45 %), with the hip at its scenario path y_m: both
-// spheres touch the ground and the heel moves at the belt speed, within the error of resampling the
-// solved paths as via-points (0.7 mm, 2 % when this was written).
+// Through stance (where the bench puts full weight on the leg: weight_fraction 1), with the hip at its
+// scenario path y_m: the sole touches the ground and the heel moves at the belt speed, within the
+// error of resampling the solved paths as via-points (0.7 mm, 2 % when this was written).
 TEST(AcceptanceGait, StanceFootRestsOnTheBeltAndMovesWithIt) {
   const Scenario scenario = load_scenario(kSource + "/scenarios/acceptance_gait.yaml");
   ASSERT_TRUE(scenario.contact.has_value());
   const legbench::plant::LegModel model = legbench::plant::LegModel::build(scenario.parameters);
+  const legbench::plant::HipTrajectory hip = scenario.hip_motion();
   const double ground = scenario.contact->ground_y_m;
   const double belt = scenario.contact->treadmill_speed_mps;
   const double radius = scenario.parameters.contact.sphere_radius_m;
@@ -73,23 +75,33 @@ TEST(AcceptanceGait, StanceFootRestsOnTheBeltAndMovesWithIt) {
   constexpr double kDt = 0.001;
   double worst_height_m = 0.0;
   double worst_speed_mps = 0.0;
-  for (double phase = 0.10; phase <= 0.45; phase += 0.01) {
-    const double t = phase * scenario.cycle_s;
-    const SoleContact now = sole_at(scenario, model, t);
-    const SoleContact next = sole_at(scenario, model, t + kDt);
-    worst_height_m = std::max({worst_height_m, std::abs(now.heel_m.y() - radius - ground),
-                               std::abs(now.toe_m.y() - radius - ground)});
-    worst_speed_mps = std::max(worst_speed_mps, std::abs((next.heel_m.x() - now.heel_m.x()) / kDt + belt));
-  }
-  EXPECT_LT(worst_height_m, 1e-3);  // the via-point spline vs the solved path; a loaded sphere sinks ~1.6 mm
-  EXPECT_LT(worst_speed_mps, 0.03 * belt);  // a drawn gait misses by 50-100 %
-  // And in swing the foot clears the ground (with the hip at y_m; the loaded axis follows y_m in swing).
+  int stance_samples = 0;
   double lowest_clearance_m = 1.0;
-  for (double phase = 0.50; phase <= 0.97; phase += 0.01) {
-    const SoleContact now = sole_at(scenario, model, phase * scenario.cycle_s);
-    lowest_clearance_m = std::min({lowest_clearance_m, now.heel_m.y() - radius - ground, now.toe_m.y() - radius - ground});
+  int swing_samples = 0;
+  const double margin = 0.1 * scenario.cycle_s;  // swing: well away from any weight on the leg
+  for (double t = 0.0; t < scenario.cycle_s; t += 0.01 * scenario.cycle_s) {
+    const SoleContact now = sole_at(scenario, model, t);
+    if (hip.weight_fraction(t) >= 0.999) {
+      ++stance_samples;
+      const SoleContact next = sole_at(scenario, model, t + kDt);
+      // The lowest sphere: the heel while the foot rolls onto it after heel strike, both once flat.
+      worst_height_m = std::max(worst_height_m, std::abs(std::min(now.heel_m.y(), now.toe_m.y()) - radius - ground));
+      worst_speed_mps = std::max(worst_speed_mps, std::abs((next.heel_m.x() - now.heel_m.x()) / kDt + belt));
+    } else if (hip.weight_fraction(t) == 0.0 && hip.weight_fraction(t - margin) == 0.0 &&
+               hip.weight_fraction(t + margin) == 0.0) {
+      ++swing_samples;
+      lowest_clearance_m = std::min({lowest_clearance_m, now.heel_m.y() - radius - ground, now.toe_m.y() - radius - ground});
+    }
   }
+  EXPECT_GE(stance_samples, 20);
+  EXPECT_LT(worst_height_m, 1e-3);          // a loaded sphere sinks ~1.6 mm
+  EXPECT_LT(worst_speed_mps, 0.03 * belt);  // a drawn gait misses by 50-100 %
+  // In swing the foot clears the ground (with the hip at y_m; the loaded axis follows y_m in swing).
+  EXPECT_GE(swing_samples, 20);
   EXPECT_GT(lowest_clearance_m, 0.004);
+  // And the cycle starts with the foot in the air, so that the daemon ramps the leg up and down there.
+  const SoleContact start = sole_at(scenario, model, 0.0);
+  EXPECT_GT(std::min(start.heel_m.y(), start.toe_m.y()) - radius - ground, 0.03);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ const AcceptanceCheck& check(const AcceptanceVerdict& v, const std::string& name
 TEST(Acceptance, AGoodRunPassesEveryCheck) {
   RunStatistics s;
   for (int k = 0; k < 100; ++k) s.add_tracking(JointVector(0.1, 0.0, 0.0), JointVector(0.1 + 1e-3, 0.0, -2e-4));
+  s.gait_cycles = 100;
   s.add_currents(JointVector(-3.0, 1.0, 0.1));
   const AcceptanceVerdict v = evaluate_acceptance(AcceptanceLimits{}, s, {.planned_gait_cycles = 100});
   EXPECT_TRUE(v.passed);
@@ -35,6 +36,7 @@ TEST(Acceptance, EachLimitCanFailTheRun) {
   limits.current_max_A = std::array<double, 3>{2.0, 2.0, 2.0};
   RunStatistics s;
   s.add_tracking(JointVector::Zero(), JointVector(0.0, 0.03, 0.0));  // 1.7 deg at ankle_pf
+  s.gait_cycles = 1;
   s.add_currents(JointVector(2.5, 0.0, 0.0));
   s.faults = 1;
   s.overruns = 2;

@@ -1,0 +1,475 @@
+// `legbench run SCENARIO.yaml`: the bench daemon. Loads the scenario and the bench configuration, opens
+// the bus (or hosts the embedded emulator), brings the drives up, runs the loop through every phase
+// (bench/run/bench_loop.h), streams telemetry over DDS, records the run into its folder and judges it.
+
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "bench/commands/command.h"
+#include "bench/config/bench_config.h"
+#include "bench/config/config_error.h"
+#include "bench/config/scenario.h"
+#include "bench/loop/cycle_stats.h"
+#include "bench/loop/lockstep_clock.h"
+#include "bench/loop/realtime_clock.h"
+#include "bench/loop/realtime_setup.h"
+#include "bench/run/acceptance.h"
+#include "bench/run/bench_loop.h"
+#include "bench/run/embedded_bench.h"
+#include "bench/run/run_recorder.h"
+#include "bench/run/run_report.h"
+#include "bench/telemetry/cyclone_config.h"
+#include "bench/telemetry/dds_publisher.h"
+#include "bench/telemetry/telemetry_queue.h"
+#include "drivers/can/bus_error.h"
+#include "drivers/can/bus_url.h"
+#include "drivers/emulator/fault_spec.h"
+#include "drivers/master/bus_clock.h"
+#include "drivers/master/canopen_master.h"
+#include "drivers/master/cyclic_pdos.h"
+#include "drivers/master/drive_control.h"
+#include "plant/drive_parameters.h"
+
+namespace legbench::commands {
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+struct RunOptions {
+  std::string scenario;
+  std::string config;
+  std::string bus;
+  bool lockstep = false;
+  int cycles = 0;  // 0: the scenario's
+  std::string out = "runs";
+  int domain = 0;
+  bool quiet = false;
+  bool no_dds = false;
+  std::vector<std::string> faults;
+};
+
+// RPDO1 is watched by the drives: no set-point for this long and they fault (EMCY 8250h), so a daemon
+// that dies cannot leave a leg enabled on its last target.
+constexpr std::uint16_t kRpdoWatchdog_ms = 50;
+constexpr auto kMasterHeartbeatConsumer = std::chrono::milliseconds(300);
+constexpr std::size_t kContactFeedCapacity = 1024;
+
+std::string utc_stamp(std::time_t t, const char* format) {
+  char text[32];
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::strftime(text, sizeof text, format, &tm);
+  return text;
+}
+
+std::string host_name() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return "bench";
+  return name;
+}
+
+// SIGINT / SIGTERM become a stop request for the loop: blocked in every thread (block_stop_signals()
+// runs before the first thread is made, and threads inherit the mask), taken by one thread that waits.
+// A signal that comes before the loop runs waits, pending, and stops the loop as soon as it starts.
+sigset_t stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
+}
+
+void block_stop_signals() {
+  const sigset_t set = stop_signals();
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+class SignalWatcher {
+ public:
+  explicit SignalWatcher(bench::BenchLoop& loop) : set_(stop_signals()) {
+    thread_ = std::thread([this, &loop] {
+      const timespec poll{0, 100'000'000};
+      while (!done_.load()) {
+        const int signal = sigtimedwait(&set_, nullptr, &poll);
+        if (signal == SIGINT || signal == SIGTERM) {
+          loop.request_stop();
+          signalled_.store(signal);
+        }
+      }
+    });
+  }
+  ~SignalWatcher() {
+    done_.store(true);
+    thread_.join();
+  }
+  int signalled() const { return signalled_.load(); }
+
+ private:
+  sigset_t set_{};
+  std::atomic<bool> done_{false};
+  std::atomic<int> signalled_{0};
+  std::thread thread_;
+};
+
+// Progress on a terminal (one line rewritten), plain lines elsewhere, nothing with --quiet; and the
+// RunStatus topic twice a second.
+class ProgressReporter {
+ public:
+  ProgressReporter(const bench::BenchLoop& loop, telemetry::TelemetryQueue* telemetry, std::string bench_name,
+                   std::string scenario, bool quiet)
+      : loop_(loop), telemetry_(telemetry), bench_(std::move(bench_name)), scenario_(std::move(scenario)),
+        quiet_(quiet), tty_(isatty(STDERR_FILENO) == 1) {
+    thread_ = std::thread([this] { run(); });
+  }
+  ~ProgressReporter() {
+    done_.store(true);
+    thread_.join();
+    if (tty_ && !quiet_ && printed_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  void run() {
+    const auto start = std::chrono::steady_clock::now();
+    auto next_line = start;
+    loop::CycleStatsReader reader;
+    while (!done_.load()) {
+      std::this_thread::sleep_for(500ms);
+      loop::CycleSummary summary;
+      const bool have = reader.read(loop_.cycle_stats(), summary);
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double progress = loop_.progress();
+      if (telemetry_ != nullptr) {
+        telemetry::RunStatusSample status;
+        status.bench = bench_;
+        status.scenario = scenario_;
+        status.phase = std::string(bench::to_string(loop_.phase()));
+        status.progress = progress;
+        status.cycle = static_cast<std::uint32_t>(loop_.cycle());
+        status.cycles = static_cast<std::uint32_t>(loop_.planned_cycles());
+        if (have) {
+          status.wakeup_latency = {summary.wakeup_latency.p50_us, summary.wakeup_latency.p99_us,
+                                   summary.wakeup_latency.p999_us, summary.wakeup_latency.max_us};
+          status.compute_time = {summary.compute_time.p50_us, summary.compute_time.p99_us,
+                                 summary.compute_time.p999_us, summary.compute_time.max_us};
+          status.overruns = summary.overruns;
+        }
+        telemetry_->post(status);
+      }
+      if (quiet_) continue;
+      const auto now = std::chrono::steady_clock::now();
+      if (!tty_ && now < next_line) continue;
+      next_line = now + 5s;
+      const double remaining = progress > 0.01 ? elapsed * (1.0 - progress) / progress : 0.0;
+      char line[256];
+      std::snprintf(line, sizeof line, "%-9s cycle %llu/%llu  %5.1f %%  elapsed %6.1f s  remaining %6.1f s  worst latency %.0f us",
+                    std::string(bench::to_string(loop_.phase())).c_str(), static_cast<unsigned long long>(loop_.cycle()),
+                    static_cast<unsigned long long>(loop_.planned_cycles()), 100.0 * progress, elapsed, remaining,
+                    have ? summary.wakeup_latency.max_us : 0.0);
+      if (tty_) {
+        std::fprintf(stderr, "\r%s\033[K", line);
+      } else {
+        std::fprintf(stderr, "%s\n", line);
+      }
+      std::fflush(stderr);
+      printed_ = true;
+    }
+  }
+
+  const bench::BenchLoop& loop_;
+  telemetry::TelemetryQueue* telemetry_;
+  std::string bench_;
+  std::string scenario_;
+  bool quiet_;
+  bool tty_;
+  bool printed_ = false;
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
+master::MasterConfig master_config(const config::BenchConfig& bench) {
+  master::MasterConfig config;
+  config.sync_period = std::chrono::milliseconds(bench.sync_period_ms);
+  for (int j = 0; j < plant::kJointCount; ++j) {
+    master::NodeConfig node;
+    node.node = *canopen::NodeId::from(static_cast<unsigned>(bench.nodes[j]));
+    node.master_heartbeat_consumer_time = kMasterHeartbeatConsumer;
+    node.pdos = master::cyclic_pdos_for(cia402::Mode::cyclic_sync_position);
+    node.pdos.rpdo1_event_timer_ms = kRpdoWatchdog_ms;
+    config.nodes.push_back(node);
+  }
+  return config;
+}
+
+master::DriveConfig drive_config(const config::BenchConfig& bench, int joint) {
+  const plant::DriveParameters& drive = bench.drives[joint];
+  master::DriveConfig config;
+  config.units = cia402::make_drive_units(drive);
+  config.mode = cia402::Mode::cyclic_sync_position;
+  config.following_error_window_rad = bench.limits.following_error_window_rad;
+  config.max_speed_radps = plant::drive_speed_limit_radps(drive) / plant::total_ratio(drive);
+  return config;
+}
+
+bench::LatencyFigures figures(const loop::LatencySummary& s) { return {s.p50_us, s.p99_us, s.p999_us, s.max_us}; }
+
+int run_daemon(const RunOptions& options) {
+  block_stop_signals();
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::time_t started = std::time(nullptr);
+  const config::Scenario scenario = config::load_scenario(options.scenario);
+  config::BenchConfig bench = options.config.empty() ? config::default_bench_config()
+                                                     : config::load_bench_config(options.config);
+  if (!options.bus.empty()) bench.bus = options.bus;
+  if (bench.bench.empty()) bench.bench = host_name();
+  if (!bench.embedded() && !options.faults.empty()) {
+    throw config::ConfigError("--fault: faults are injected into the embedded emulator; with --bus " + bench.bus +
+                              " there is none (inject them with `legbench emulate` or the hub's control channel)");
+  }
+  if (options.lockstep && bench.bus.rfind("socketcan:", 0) == 0) {
+    throw config::ConfigError("--lockstep: real drives on " + bench.bus + " run in real time; lockstep needs emulated drives");
+  }
+  std::vector<emulator::FaultSpec> faults;
+  for (const std::string& text : options.faults) {
+    try {
+      faults.push_back(emulator::parse_fault_spec(text));
+    } catch (const std::exception& error) {
+      throw config::ConfigError(std::string("--fault ") + text + ": " + error.what());
+    }
+  }
+
+  const std::string run_id = scenario.name + "-" + utc_stamp(started, "%Y%m%dT%H%M%SZ") + "-" + std::to_string(::getpid());
+  const fs::path run_dir = fs::path(options.out) / run_id;
+  std::error_code ec;
+  fs::create_directories(run_dir, ec);
+  if (ec) throw config::ConfigError(run_dir.string() + ": cannot create the run folder: " + ec.message());
+  fs::copy_file(options.scenario, run_dir / "scenario.yaml", fs::copy_options::overwrite_existing, ec);
+  spdlog::info("run {}: scenario {} on {} ({}), folder {}", run_id, scenario.name,
+               bench.embedded() ? "the embedded emulator" : bench.bus, options.lockstep ? "lockstep" : "real time",
+               run_dir.string());
+
+  // Telemetry first: late joiners of the dashboard see the run from its start.
+  std::unique_ptr<telemetry::TelemetryQueue> queue;
+  std::unique_ptr<telemetry::DdsPublisher> publisher;
+  if (!options.no_dds) {
+    const telemetry::CycloneConfig dds = telemetry::ensure_cyclone_config();
+    spdlog::debug("CYCLONEDDS_URI={}", dds.uri);
+    queue = std::make_unique<telemetry::TelemetryQueue>();
+    publisher = std::make_unique<telemetry::DdsPublisher>(
+        *queue, telemetry::DdsPublisherOptions{.domain_id = static_cast<std::uint32_t>(options.domain), .run_id = run_id});
+    publisher->start();
+  }
+
+  bench::ContactFeed contact(kContactFeedCapacity);
+  std::unique_ptr<bench::EmbeddedBench> embedded;
+  std::string bus_url = bench.bus;
+  if (bench.embedded()) {
+    embedded = std::make_unique<bench::EmbeddedBench>(scenario, bench, options.lockstep, faults, &contact);
+    bus_url = embedded->bus_url();
+  }
+  std::unique_ptr<can::Bus> bus;
+  try {
+    bus = can::open_bus(bus_url);
+  } catch (const can::BusError& error) {
+    throw config::ConfigError(error.what());
+  }
+
+  std::unique_ptr<master::BusClock> bus_clock;
+  std::unique_ptr<loop::LoopClock> loop_clock;
+  const auto period = std::chrono::milliseconds(bench.sync_period_ms);
+  if (options.lockstep) {
+    bus_clock = std::make_unique<master::LockstepBusClock>();
+    loop_clock = std::make_unique<loop::LockstepClock>(period);
+  } else {
+    bus_clock = std::make_unique<master::SteadyBusClock>();
+  }
+  master::CanopenMaster master(*bus, *bus_clock, master_config(bench));
+  std::vector<std::unique_ptr<master::Cia402Drive>> drives;
+  for (int j = 0; j < plant::kJointCount; ++j) {
+    drives.push_back(std::make_unique<master::Cia402Drive>(
+        master, *canopen::NodeId::from(static_cast<unsigned>(bench.nodes[j])), drive_config(bench, j)));
+  }
+
+  std::mutex notable_mutex;
+  std::vector<std::string> notable;
+  bench::RunRecorder recorder(run_dir, 16384, 500, [&](const telemetry::EventSample& e) {
+    const double t = static_cast<double>(e.run_time_ns) * 1e-9;
+    if (e.severity == telemetry::Severity::info) {
+      spdlog::debug("{:.3f} s {}: {}", t, e.source.view(), e.text.view());
+      return;
+    }
+    spdlog::log(e.severity == telemetry::Severity::fault ? spdlog::level::err : spdlog::level::warn, "{:.3f} s {}: {}", t,
+                e.source.view(), e.text.view());
+    const std::lock_guard lock(notable_mutex);
+    if (notable.size() < 200) notable.push_back(fmt::format("{:.6f} s {}: {}", t, e.source.view(), e.text.view()));
+  });
+
+  loop::RealtimeReport realtime;
+  if (!options.lockstep) {
+    loop::RealtimeOptions rt;
+    rt.lock_memory = bench.realtime.lock_memory;
+    rt.fifo_priority = bench.realtime.priority > 0 ? std::optional<int>(bench.realtime.priority) : std::nullopt;
+    if (bench.realtime.cpu >= 0) rt.cpus = {bench.realtime.cpu};
+    realtime = loop::apply_realtime_setup(rt);
+    for (const std::string& warning : realtime.warnings()) spdlog::warn("{}", warning);
+    spdlog::info("{}", realtime.summary());
+    loop_clock = std::make_unique<loop::RealTimeClock>(period);
+  }
+
+  bench::LoopParts parts{master, {drives[0].get(), drives[1].get(), drives[2].get()}, *loop_clock, *bus, recorder,
+                         queue.get(), embedded ? &contact : nullptr};
+  bench::LoopSettings settings;
+  settings.scenario = &scenario;
+  settings.bench = &bench;
+  if (options.cycles > 0) settings.gait_cycles = options.cycles;
+  // Homing on the current position: the embedded leg stands in the start pose; on a real bench the leg
+  // is set to the bench's home pose (all joints at 0) before the run.
+  if (embedded) settings.home_angles_rad = bench::embedded_home_angles(scenario);
+  bench::BenchLoop loop(parts, settings);
+  bench::LoopOutcome outcome;
+  {
+    SignalWatcher signals(loop);
+    ProgressReporter progress(loop, queue.get(), bench.bench, scenario.name, options.quiet);
+    outcome = loop.run();
+  }
+  recorder.finish();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  // The verdict.
+  loop::CycleStatsReader reader;
+  loop::CycleSummary cycles;
+  reader.read(loop.cycle_stats(), cycles);
+  outcome.statistics.wakeup_latency_p999_s = cycles.wakeup_latency.p999_us * 1e-6;
+  if (queue) outcome.statistics.telemetry_loss = queue->counts().loop_overflows + queue->counts().status_overflows;
+  bench::RunFacts facts{.planned_gait_cycles = outcome.planned_gait_cycles,
+                        .safe_stopped = outcome.stop.has_value() || !outcome.setup_error.empty(),
+                        .real_time = !options.lockstep};
+  const bench::AcceptanceVerdict verdict = bench::evaluate_acceptance(scenario.acceptance, outcome.statistics, facts);
+  if (queue) {
+    telemetry::AcceptanceResultSample result;
+    result.passed = verdict.passed;
+    for (const bench::AcceptanceCheck& check : verdict.checks) result.add({check.name, check.measured, check.limit, check.passed});
+    queue->post(result);
+  }
+  if (embedded) embedded->stop();
+  if (publisher) publisher->stop();
+
+  bench::RunSummary summary;
+  summary.run_id = run_id;
+  summary.scenario = scenario.name;
+  summary.scenario_source = options.scenario;
+  summary.bench = bench.bench;
+  summary.bus = bench.embedded() ? "embedded (" + bus_url + ")" : bench.bus;
+  summary.lockstep = options.lockstep;
+  summary.started_utc = utc_stamp(started, "%Y-%m-%dT%H:%M:%SZ");
+  summary.ended_utc = utc_stamp(std::time(nullptr), "%Y-%m-%dT%H:%M:%SZ");
+  summary.wall_s = wall_s;
+  summary.period_s = loop.period_s();
+  summary.cycles = outcome.cycles;
+  summary.run_time_s = static_cast<double>(outcome.cycles) * loop.period_s();
+  summary.planned_gait_cycles = outcome.planned_gait_cycles;
+  summary.phases = outcome.phases;
+  if (outcome.stop) {
+    summary.stop_reason = std::string(bench::to_string(outcome.stop->reason));
+    summary.stop_detail = bench::describe(*outcome.stop);
+  } else if (!outcome.setup_error.empty()) {
+    summary.stop_reason = "setup";
+    summary.stop_detail = outcome.setup_error;
+  }
+  summary.verdict = verdict;
+  summary.wakeup_latency = figures(cycles.wakeup_latency);
+  summary.compute_time = figures(cycles.compute_time);
+  summary.overruns = cycles.overruns;
+  if (publisher) {
+    const telemetry::DdsPublisherStats stats = publisher->stats();
+    summary.telemetry_samples = stats.samples_written;
+    summary.telemetry_overflows = stats.queue.loop_overflows + stats.queue.status_overflows;
+  }
+  summary.recorded_rows = recorder.rows_written();
+  summary.recording_lost = recorder.lost();
+  summary.frames_sent = master.stats().frames_sent;
+  summary.frames_received = master.stats().frames_received;
+  for (const auto& drive : drives) summary.tpdos_missed += master.status(drive->node()).tpdo_missed;
+  summary.realtime_warnings = realtime.warnings();
+  {
+    const std::lock_guard lock(notable_mutex);
+    summary.notable_events = notable;
+  }
+  bench::write_run_report(run_dir, summary);
+  if (!options.quiet) std::fprintf(stdout, "%s", bench::summary_text(summary).c_str());
+  spdlog::info("run {}: {} ({})", run_id, verdict.passed ? "PASS" : "FAIL", (run_dir / "report.json").string());
+
+  if (!outcome.setup_error.empty()) {
+    spdlog::error("{}", outcome.setup_error);
+    return kExitBadInput;
+  }
+  if (outcome.stop) return kExitSafeStop;
+  return verdict.passed ? kExitOk : kExitAcceptanceFailed;
+}
+
+}  // namespace
+
+void register_run_command(CLI::App& app, CommandContext& context) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* run = app.add_subcommand(
+      "run", "Run a scenario on the bench: bring the drives up, ramp to the start pose, run the gait, stop, and judge "
+             "the run against the scenario's acceptance limits. With no --bus (and no bench file naming one) the "
+             "daemon hosts a virtual CAN bus and three emulated drives itself.");
+  run->add_option("scenario", options->scenario, "Scenario file (YAML), e.g. scenarios/acceptance_gait.yaml")
+      ->required()
+      ->type_name("SCENARIO.yaml");
+  run->add_option("--config", options->config, "Bench configuration (bus, node-ids, drive data, limits, real time); "
+                                                "schema in bench/config/bench_config.h")
+      ->type_name("BENCH.yaml");
+  run->add_option("--bus", options->bus, "Bus URL instead of the bench file's: socketcan:IFACE, virtual:PATH, or embedded")
+      ->type_name("URL");
+  run->add_flag("--lockstep", options->lockstep,
+                "Virtual time: each SYNC answered by every drive before the next, as fast as the CPU allows, "
+                "deterministic (emulated drives only)");
+  run->add_option("--cycles", options->cycles, "Gait cycles to run instead of the scenario's")
+      ->check(CLI::Range(1, 100000))
+      ->type_name("N");
+  run->add_option("--out", options->out, "Where the run folder is made (OUT/RUN_ID/)")->capture_default_str()->type_name("DIR");
+  run->add_option("--domain", options->domain, "DDS domain of the telemetry")->check(CLI::Range(0, 232))->capture_default_str();
+  run->add_flag("--quiet", options->quiet, "No progress and no summary on the terminal (the logs and the report stay)");
+  run->add_flag("--no-dds", options->no_dds, "Publish no telemetry");
+  run->add_option("--fault", options->faults,
+                  "Inject a fault into the embedded emulator (repeatable), as `legbench emulate --fault`: "
+                  "JOINT_OR_NODE:KIND[@TIME_s], e.g. knee:following-error@2.5")
+      ->type_name("SPEC");
+  run->footer(
+      "Examples:\n"
+      "  legbench run scenarios/acceptance_gait.yaml\n"
+      "      the embedded emulator in real time; progress on the terminal, the verdict at the end\n"
+      "  legbench run scenarios/acceptance_gait.yaml --lockstep --cycles 2 --out /tmp/runs\n"
+      "      two gait cycles on virtual time, as fast as the CPU allows (CI)\n"
+      "  legbench run scenarios/acceptance_gait.yaml --lockstep --fault knee:following-error@3\n"
+      "      rehearse a fault: the supervisor stops the leg safely and the report says why\n"
+      "  sudo legbench run /etc/legbench/acceptance_gait.yaml --config /etc/legbench/bench.yaml\n"
+      "      the real bench (bus and node-ids from the bench file; SCHED_FIFO needs root or LimitRTPRIO)\n"
+      "\n"
+      "Phases: connect, configure, home, enable, ramp, gait, rest, disable, report. The run folder holds\n"
+      "scenario.yaml, samples.csv, events.log, report.json and summary.txt.\n"
+      "Exit status: 0 pass, 1 the run completed but failed a check, 2 bad input or a configuration the bench\n"
+      "refused (bus load, identity, a drive that does not come up), 3 safe stop (the report says why).");
+  run->callback([options, &context] { context.exit_code = run_daemon(*options); });
+}
+
+}  // namespace legbench::commands

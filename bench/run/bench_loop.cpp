@@ -1,0 +1,560 @@
+#include "bench/run/bench_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <stdexcept>
+
+#include <poll.h>
+
+#include "drivers/hip/hip_time_pdo.h"
+#include "plant/warped_motion.h"
+
+namespace legbench::bench {
+
+namespace {
+
+using plant::kJointCount;
+using plant::kJointNames;
+
+// The drive reaches a target two periods after the loop computed it (see the header), and the torque
+// offset acts over the period after the SYNC that latches it, centred 1.5 periods ahead.
+constexpr double kTargetLeadPeriods = 2.0;
+constexpr double kFeedforwardLeadPeriods = 1.5;
+constexpr double kScenarioClockLeadPeriods = 1.0;
+constexpr double kMinRampDuration_s = 0.2;
+// After a safe stop or at the end: how long the loop keeps exchanging while the drives disable.
+constexpr double kShutdownTimeout_s = 0.2;
+// Progress: the share of the bar before and after the gait phase.
+constexpr double kProgressBeforeGait = 0.05;
+constexpr double kProgressAfterGait = 0.95;
+
+std::int64_t wall_clock_ns() {
+  timespec now{};
+  clock_gettime(CLOCK_REALTIME, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+}
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+BusCondition bus_condition(can::ErrorState state) {
+  switch (state) {
+    case can::ErrorState::error_active: return BusCondition::error_active;
+    case can::ErrorState::error_warning: return BusCondition::error_warning;
+    case can::ErrorState::error_passive: return BusCondition::error_passive;
+    case can::ErrorState::bus_off: return BusCondition::bus_off;
+  }
+  return BusCondition::error_active;
+}
+
+telemetry::Severity severity_of(master::EventKind kind, std::uint32_t code) {
+  using master::EventKind;
+  switch (kind) {
+    case EventKind::emcy: return code == 0 ? telemetry::Severity::info : telemetry::Severity::fault;
+    case EventKind::drive_fault:
+    case EventKind::heartbeat_lost:
+    case EventKind::configuration_failed:
+    case EventKind::identity_mismatch:
+    case EventKind::bus_load:
+    case EventKind::homing_failed:
+      return telemetry::Severity::fault;
+    case EventKind::missing_tpdo:
+    case EventKind::sdo_abort:
+    case EventKind::mode_mismatch:
+    case EventKind::pdo_error:
+    case EventKind::malformed_frame:
+    case EventKind::bus_error_state:
+    case EventKind::send_failed:
+      return telemetry::Severity::warning;
+    default:
+      return telemetry::Severity::info;
+  }
+}
+
+const config::Scenario& required(const config::Scenario* scenario) {
+  if (scenario == nullptr) throw std::invalid_argument("BenchLoop: no scenario");
+  return *scenario;
+}
+const config::BenchConfig& required(const config::BenchConfig* bench) {
+  if (bench == nullptr) throw std::invalid_argument("BenchLoop: no bench configuration");
+  return *bench;
+}
+
+double gait_duration_s(const LoopSettings& settings) {
+  const config::Scenario& scenario = required(settings.scenario);
+  return scenario.cycle_s * static_cast<double>(settings.gait_cycles.value_or(scenario.cycles));
+}
+
+}  // namespace
+
+BenchLoop::BenchLoop(const LoopParts& parts, const LoopSettings& settings)
+    : parts_(parts),
+      settings_(settings),
+      scenario_(required(settings.scenario)),
+      bench_(required(settings.bench)),
+      period_s_(static_cast<double>(required(settings.bench).sync_period_ms) * 1e-3),
+      feedforward_(scenario_.parameters, bench_.drives),
+      hip_(scenario_.hip_motion()),
+      warp_(gait_duration_s(settings), std::min(bench_.lead_in_s, gait_duration_s(settings))),
+      limits_(default_supervisor_limits(bench_.limits.hard_margin_rad)) {
+  for (const master::Cia402Drive* drive : parts_.drives) {
+    if (drive == nullptr) throw std::invalid_argument("BenchLoop: a drive is missing");
+  }
+  limits_.following_error_stop_rad = plant::JointVector::Constant(bench_.limits.following_error_stop_rad);
+  limits_.missing_tpdo_cycles = bench_.limits.missing_tpdo_cycles;
+  limits_.overruns_in_a_row = bench_.limits.overruns_in_a_row;
+  // The gait phase ends when the target two periods ahead reaches the end of the warped run.
+  outcome_.planned_gait_cycles = cycles_for(warp_.run_duration_s() - kTargetLeadPeriods * period_s_);
+  planned_cycles_ = outcome_.planned_gait_cycles;
+}
+
+std::uint64_t BenchLoop::cycles_for(double seconds) const {
+  return static_cast<std::uint64_t>(std::ceil(seconds / period_s_ - 1e-9));
+}
+
+plant::JointVector BenchLoop::measured() const {
+  plant::JointVector q;
+  for (int j = 0; j < kJointCount; ++j) q[j] = parts_.drives[j]->position_rad();
+  return q;
+}
+
+bool BenchLoop::all_drives(bool (master::Cia402Drive::*predicate)() const) const {
+  return std::all_of(parts_.drives.begin(), parts_.drives.end(),
+                     [predicate](const master::Cia402Drive* drive) { return (drive->*predicate)(); });
+}
+
+void BenchLoop::enter(RunPhase phase) {
+  if (!outcome_.phases.empty()) outcome_.phases.back().last_cycle = cycle_index_ == 0 ? 0 : cycle_index_ - 1;
+  outcome_.phases.push_back({phase, cycle_index_, cycle_index_});  // allocation: once per phase
+  current_ = phase;
+  phase_start_ = cycle_index_;
+  phase_started_ = false;
+  phase_.store(phase, std::memory_order_relaxed);
+  char text[64];
+  std::snprintf(text, sizeof text, "phase %s", std::string(to_string(phase)).c_str());
+  post_event(telemetry::Severity::info, "run", static_cast<std::uint32_t>(phase), text);
+}
+
+void BenchLoop::post_event(telemetry::Severity severity, const char* source, std::uint32_t code,
+                           std::string_view text) noexcept {
+  telemetry::EventSample event;
+  event.run_time_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(cycle_index_) * period_s_ * 1e9));
+  event.severity = severity;
+  event.source = source;
+  event.code = code;
+  event.text.assign(text);
+  parts_.recorder.record_event(event);
+  if (parts_.telemetry != nullptr) parts_.telemetry->try_push(event);
+}
+
+void BenchLoop::forward_master_events(CycleObservation& observation) {
+  master::MasterEvent event;
+  while (parts_.master.events().pop(event)) {
+    int joint = -1;
+    for (int j = 0; j < kJointCount; ++j) {
+      if (bench_.nodes[j] == static_cast<int>(event.node)) joint = j;
+    }
+    if (joint >= 0) {
+      if (event.kind == master::EventKind::emcy && event.code != 0) {
+        emcy_this_cycle_[joint] = static_cast<std::uint16_t>(event.code);
+        ++outcome_.statistics.faults;
+      }
+      if (event.kind == master::EventKind::boot_up && current_ == RunPhase::connect) booted_[joint] = true;
+      if (event.kind == master::EventKind::drive_fault) {
+        drive_fault_event_[joint] = true;
+        ++outcome_.statistics.faults;
+      }
+    }
+    char source[32];
+    std::snprintf(source, sizeof source, "%s%s", joint >= 0 ? "drive." : "master", joint >= 0 ? kJointNames[joint] : "");
+    char text[160];  // EventSample's text holds 159
+    std::snprintf(text, sizeof text, "%s: %.*s", std::string(master::to_string(event.kind)).c_str(),
+                  static_cast<int>(event.text().size()), event.text().data());
+    post_event(severity_of(event.kind, event.code), source, event.code, text);
+  }
+  for (int j = 0; j < kJointCount; ++j) {
+    observation.drives[j].emcy_code = emcy_this_cycle_[j];
+    observation.drives[j].fault = observation.drives[j].fault || drive_fault_event_[j];
+  }
+}
+
+void BenchLoop::observe(CycleObservation& o) {
+  // The reference for now was computed two cycles ago.
+  target_history_[0] = target_history_[1];
+  target_history_[1] = target_history_[2];
+  tracking_history_[0] = tracking_history_[1];
+  tracking_history_[1] = tracking_history_[2];
+  tracking_history_[2] = false;
+  o.cycle = cycle_index_;
+  o.actual_rad = measured();
+  o.target_rad = target_history_[0];
+  o.tracking = tracking_history_[0];
+  const std::uint64_t syncs = parts_.master.syncs_sent();
+  for (int j = 0; j < kJointCount; ++j) {
+    const master::Cia402Drive& drive = *parts_.drives[j];
+    const master::NodeStatus& status = parts_.master.status(drive.node());
+    DriveObservation& d = o.drives[j];
+    d.fault = drive.in_fault();
+    d.heartbeat_lost = status.heartbeat_lost;
+    d.cycles_since_tpdo = nodes_started_ && status.tpdo1_received > 0
+                              ? static_cast<int>(std::min<std::uint64_t>(syncs - status.sync_of_last_tpdo1, 1'000'000))
+                              : 0;
+  }
+  emcy_this_cycle_ = {};
+  drive_fault_event_ = {};
+  forward_master_events(o);
+  o.bus = bus_condition(parts_.master.bus_error_state());
+  o.overruns_in_a_row = static_cast<int>(std::min<std::uint64_t>(cycle_stats_.overruns_in_a_row(), 1'000'000));
+  o.stop_requested = stop_requested_.load(std::memory_order_relaxed);
+  if (o.tracking && current_ == RunPhase::gait) outcome_.statistics.add_tracking(o.target_rad, o.actual_rad);
+  plant::JointVector currents;
+  for (int j = 0; j < kJointCount; ++j) currents[j] = parts_.drives[j]->current_A();
+  outcome_.statistics.add_currents(currents);
+}
+
+void BenchLoop::write_set_points(const plant::JointTrajectorySample& target, const plant::JointTrajectorySample& torque_at,
+                                 const plant::HipState& hip, bool feedforward) {
+  feedforward_now_ = feedforward ? feedforward_.compute(torque_at, hip) : Feedforward{};
+  for (int j = 0; j < kJointCount; ++j) {
+    parts_.drives[j]->set_position(target.q[j], feedforward_now_.drive_torque_Nm[j]);
+  }
+  target_history_[2] = target.q;
+  tracking_history_[2] = true;
+}
+
+void BenchLoop::hold_measured() {
+  // Not enabled: the drive control holds the set-point at the actual position itself; the history
+  // follows the measurement so that the following error is 0 until tracking starts.
+  target_history_[2] = measured();
+  tracking_history_[2] = false;
+  feedforward_now_ = Feedforward{};
+  for (int j = 0; j < kJointCount; ++j) parts_.drives[j]->set_position(target_history_[2][j], 0.0);
+}
+
+void BenchLoop::send_scenario_clock(const plant::WarpSample& warp) {
+  warp_now_ = warp;
+  const auto node = canopen::NodeId::from(static_cast<unsigned>(bench_.hip_node));
+  if (!node) return;  // no hip robot on this bench
+  const can::CanFrame frame =
+      hip::encode_scenario_clock(*node, hip::ScenarioClock{warp.tau_s, warp.rate, warp.rate_per_s});
+  (void)parts_.bus.send(frame);  // a full queue drops one clock reading; the robot extrapolates
+}
+
+bool BenchLoop::step_phase() {
+  const double t = phase_time_s();
+  const double T = period_s_;
+  const bool first = !phase_started_;
+  phase_started_ = true;
+  switch (current_) {
+    case RunPhase::connect:
+      if (first) {
+        // Boot-ups from before (a drive that powered up first) do not count: every drive must answer
+        // this reset, so that none is configured and then reset by it.
+        booted_ = {};
+        parts_.master.reset_communication_all();
+        if (parts_.master.clock().is_lockstep()) wait_for_boot_ups();
+      }
+      hold_measured();
+      if (std::all_of(booted_.begin(), booted_.end(), [](bool b) { return b; })) {
+        enter(RunPhase::configure);
+      } else if (t > settings_.connect_timeout_s) {
+        outcome_.setup_error = "no boot-up from every drive within " + std::to_string(settings_.connect_timeout_s) +
+                               " s: check power, wiring, bit rate and node-ids";
+        return false;
+      }
+      return true;
+    case RunPhase::configure: {
+      if (first) {
+        const auto configured = parts_.master.configure_all();
+        if (!configured) {
+          outcome_.setup_error = configured.error();
+          return false;
+        }
+        for (master::Cia402Drive* drive : parts_.drives) drive->configure();
+      }
+      hold_measured();
+      for (const master::Cia402Drive* drive : parts_.drives) {
+        if (drive->configuration_failed() || parts_.master.status(drive->node()).setup == master::NodeSetup::failed) {
+          outcome_.setup_error = "configuring node " + std::to_string(drive->node().value()) +
+                                 " failed (the events say which object refused what)";
+          return false;
+        }
+      }
+      if (!nodes_started_ && parts_.master.all_configured() && all_drives(&master::Cia402Drive::configured)) {
+        parts_.master.start_all();
+        nodes_started_ = true;
+      }
+      if (nodes_started_ && all_drives(&master::Cia402Drive::has_actual_values)) {
+        enter(RunPhase::home);
+      } else if (t > settings_.configure_timeout_s) {
+        outcome_.setup_error = "the drives were not configured and sending TPDOs within " +
+                               std::to_string(settings_.configure_timeout_s) + " s";
+        return false;
+      }
+      return true;
+    }
+    case RunPhase::home:
+      for (int j = 0; j < kJointCount; ++j) {
+        if (!parts_.drives[j]->home_here(settings_.home_angles_rad[j])) {
+          outcome_.setup_error = std::string("homing ") + kJointNames[j] + " failed (no position yet, or the offset does not fit)";
+          return false;
+        }
+      }
+      hold_measured();
+      enter(RunPhase::enable);
+      return true;
+    case RunPhase::enable:
+      if (first) {
+        for (master::Cia402Drive* drive : parts_.drives) drive->enable();
+      }
+      hold_measured();
+      if (all_drives(&master::Cia402Drive::enabled)) {
+        ramp_.emplace(measured(), scenario_.joints.sample(0.0).q,
+                      plant::JointVector::Constant(bench_.limits.ramp_speed_radps), kMinRampDuration_s);
+        planned_cycles_ = cycle_index_ + cycles_for(ramp_->duration_s()) + outcome_.planned_gait_cycles +
+                          cycles_for(settings_.rest_s);
+        enter(RunPhase::ramp);
+      } else if (t > settings_.enable_timeout_s) {
+        outcome_.setup_error = "the drives did not reach Operation enabled within " +
+                               std::to_string(settings_.enable_timeout_s) + " s";
+        return false;
+      }
+      return true;
+    case RunPhase::ramp: {
+      const plant::HipState hip = plant::warped(hip_, warp_.at(0.0));
+      write_set_points(ramp_->at(t + kTargetLeadPeriods * T), ramp_->at(t + kFeedforwardLeadPeriods * T), hip, true);
+      send_scenario_clock(warp_.at(0.0));
+      if (t + kTargetLeadPeriods * T >= ramp_->duration_s()) {
+        enter(RunPhase::gait);
+        gait_start_ = cycle_index_;
+      }
+      return true;
+    }
+    case RunPhase::gait: {
+      ++outcome_.statistics.gait_cycles;
+      const plant::WarpSample target_warp = warp_.at(t + kTargetLeadPeriods * T);
+      const plant::WarpSample torque_warp = warp_.at(t + kFeedforwardLeadPeriods * T);
+      reference_ = plant::warped(scenario_.joints, target_warp);
+      write_set_points(reference_, plant::warped(scenario_.joints, torque_warp), plant::warped(hip_, torque_warp), true);
+      send_scenario_clock(warp_.at(t + kScenarioClockLeadPeriods * T));
+      const double done = std::min(1.0, t / warp_.run_duration_s());
+      progress_.store(kProgressBeforeGait + (kProgressAfterGait - kProgressBeforeGait) * done, std::memory_order_relaxed);
+      if (t + kTargetLeadPeriods * T >= warp_.run_duration_s()) {
+        rest_pose_ = plant::warped(scenario_.joints, warp_.at(warp_.run_duration_s())).q;
+        enter(RunPhase::rest);
+      }
+      return true;
+    }
+    case RunPhase::rest: {
+      const plant::WarpSample end = warp_.at(warp_.run_duration_s());
+      plant::JointTrajectorySample still;
+      still.q = rest_pose_;
+      write_set_points(still, still, plant::warped(hip_, end), true);
+      send_scenario_clock(end);
+      if (t >= settings_.rest_s) enter(RunPhase::disable);
+      return true;
+    }
+    case RunPhase::disable:
+      if (first) {
+        for (master::Cia402Drive* drive : parts_.drives) drive->disable();
+      }
+      hold_measured();
+      send_scenario_clock(warp_.at(warp_.run_duration_s()));
+      if (std::all_of(parts_.drives.begin(), parts_.drives.end(), [](const master::Cia402Drive* d) {
+            return d->state() == cia402::State::switch_on_disabled;
+          })) {
+        outcome_.completed = true;
+        progress_.store(1.0, std::memory_order_relaxed);
+        return false;
+      }
+      if (t > settings_.disable_timeout_s) {
+        outcome_.setup_error = "the drives did not reach Switch on disabled within " +
+                               std::to_string(settings_.disable_timeout_s) + " s";
+        return false;
+      }
+      return true;
+    case RunPhase::report:
+      return false;
+  }
+  return false;
+}
+
+void BenchLoop::wait_for_boot_ups() {
+  // Lockstep: nothing is owed to the master before the drives have booted, so the exchange would not
+  // wait for them and virtual time would run on while the emulator's thread is still being scheduled,
+  // differently in every run. Wait for the boot-ups in wall time instead (bounded), before any SYNC.
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(settings_.connect_timeout_s));
+  CycleObservation scratch;
+  while (!std::all_of(booted_.begin(), booted_.end(), [](bool b) { return b; }) &&
+         std::chrono::steady_clock::now() < deadline) {
+    pollfd fd{parts_.bus.poll_fd(), POLLIN, 0};
+    (void)::poll(&fd, 1, 10);
+    parts_.master.service();
+    forward_master_events(scratch);
+  }
+}
+
+void BenchLoop::record_cycle(const loop::CycleTiming& timing, double compute_us) {
+  CycleRecord row;
+  row.cycle = cycle_index_;
+  row.run_time_s = static_cast<double>(cycle_index_) * period_s_;
+  row.phase = current_;
+  row.scenario_time_s = warp_now_.tau_s;
+  for (int j = 0; j < kJointCount; ++j) {
+    const master::Cia402Drive& drive = *parts_.drives[j];
+    row.target_rad[j] = target_history_[0][j];
+    row.actual_rad[j] = drive.position_rad();
+    row.feedforward_Nm[j] = feedforward_now_.joint_torque_Nm[j];
+    row.torque_Nm[j] = drive.torque_Nm();
+    row.current_A[j] = drive.current_A();
+    row.statusword[j] = drive.statusword();
+  }
+  row.heel_force_y_N = have_contact_ ? latest_contact_.heel_force_N[1] : 0.0;
+  row.toe_force_y_N = have_contact_ ? latest_contact_.toe_force_N[1] : 0.0;
+  row.wakeup_latency_us = static_cast<double>(timing.latency_ns) * 1e-3;
+  row.compute_us = compute_us;
+  parts_.recorder.record(row);
+}
+
+void BenchLoop::push_telemetry(std::int64_t run_time_ns) {
+  if (parts_.contact != nullptr) {
+    // Contact samples carry the time of the plant state they describe. Take those up to now: in
+    // lockstep the one for now is in by the time the TPDOs for now are (the emulator stepped to this
+    // state before it answered this SYNC), so the recording repeats exactly; a newer one waits.
+    for (;;) {
+      if (!have_pending_contact_) {
+        if (!parts_.contact->try_pop(pending_contact_)) break;
+        have_pending_contact_ = true;
+      }
+      if (parts_.master.clock().is_lockstep() && pending_contact_.run_time_ns > run_time_ns) break;
+      latest_contact_ = pending_contact_;
+      have_contact_ = true;
+      have_pending_contact_ = false;
+      if (parts_.telemetry != nullptr) parts_.telemetry->try_push(latest_contact_);
+    }
+  }
+  if (parts_.telemetry == nullptr) return;
+  telemetry::JointStateSample joints;
+  joints.run_time_ns = run_time_ns;
+  joints.wall_time_ns = wall_clock_ns();
+  for (int j = 0; j < kJointCount; ++j) {
+    const master::Cia402Drive& drive = *parts_.drives[j];
+    telemetry::JointValues& v = joints.joints[j];
+    v.target_position_rad = target_history_[0][j];
+    v.actual_position_rad = drive.position_rad();
+    v.actual_velocity_radps = drive.velocity_radps();
+    v.commanded_torque_Nm = feedforward_now_.joint_torque_Nm[j];
+    v.actual_torque_Nm = drive.torque_Nm();
+    v.following_error_rad = v.target_position_rad - v.actual_position_rad;
+  }
+  parts_.telemetry->try_push(joints);
+  if (settings_.drive_status_every > 0 && cycle_index_ % static_cast<std::uint64_t>(settings_.drive_status_every) == 0) {
+    telemetry::DriveStatusSample status;
+    status.run_time_ns = run_time_ns;
+    for (int j = 0; j < kJointCount; ++j) {
+      const master::Cia402Drive& drive = *parts_.drives[j];
+      const master::NodeStatus& node = parts_.master.status(drive.node());
+      telemetry::DriveValues& d = status.drives[j];
+      d.cia402_state = drive.state() ? static_cast<std::uint16_t>(*drive.state()) : 0;
+      d.statusword = drive.statusword();
+      d.mode = static_cast<std::int8_t>(drive.config().mode);
+      d.error_code = node.last_emcy ? node.last_emcy->error_code : 0;
+      d.current_A = drive.current_A();
+      d.temperature_C = 0.0;  // not in the PDOs of an EPOS4 (read 3xxxh by SDO when needed)
+    }
+    parts_.telemetry->try_push(status);
+  }
+}
+
+LoopOutcome BenchLoop::run() {
+  enter(RunPhase::connect);
+  const bool lockstep = parts_.master.clock().is_lockstep();
+  const auto exchange = [&] {
+    if (lockstep) {
+      (void)parts_.master.lockstep_cycle();  // a node that did not answer is the supervisor's finding
+    } else {
+      parts_.master.cycle();
+    }
+  };
+  bool running = true;
+  std::uint64_t stop_until = 0;
+  while (running) {
+    const loop::CycleTiming timing = parts_.clock.wait_next_cycle();
+    const std::int64_t woke = steady_ns();
+    cycle_stats_.record(timing);
+    // The run's time is the SYNCs sent, not the clock's period count: the drives advance exactly one
+    // interpolation period per SYNC (60C2h), so after an overrun that skipped a period boundary the
+    // reference must not jump ahead of them by a period.
+    cycle_index_ = parts_.master.syncs_sent();
+    cycle_.store(cycle_index_, std::memory_order_relaxed);
+
+    parts_.master.service();
+    for (master::Cia402Drive* drive : parts_.drives) drive->update();
+    CycleObservation observation;
+    observe(observation);
+    if (!safe_stop_.triggered()) {
+      const Finding finding = supervise(limits_, observation);
+      if (finding) {
+        safe_stop_.trigger(finding, cycle_index_);
+        outcome_.stop = finding;
+        const std::string text = describe(finding);  // the one allocation of a stopping run
+        post_event(telemetry::Severity::fault, "supervisor", static_cast<std::uint32_t>(finding.reason), text);
+        stop_until = cycle_index_ + std::max<std::uint64_t>(2, cycles_for(kShutdownTimeout_s));
+      }
+    }
+    if (safe_stop_.triggered()) {
+      // Quick stop at once, disable the cycle after (safe_stop.h); the targets hold the measured pose.
+      for (master::Cia402Drive* drive : parts_.drives) {
+        if (cycle_index_ == safe_stop_.trigger_cycle()) {
+          drive->quick_stop();
+        } else {
+          drive->disable();
+        }
+      }
+      hold_measured();
+      const bool all_off = std::all_of(parts_.drives.begin(), parts_.drives.end(), [](const master::Cia402Drive* d) {
+        return !d->enabled() && d->state() != cia402::State::quick_stop_active;
+      });
+      if ((safe_stop_.complete(cycle_index_) && all_off) || cycle_index_ >= stop_until) running = false;
+    } else {
+      running = step_phase();
+      if (!running && !outcome_.completed) {
+        // A setup error: leave every drive disabled before reporting.
+        for (master::Cia402Drive* drive : parts_.drives) drive->disable();
+      }
+    }
+    const double now_run_s = static_cast<double>(cycle_index_) * period_s_;
+    exchange();
+    const double compute_us = static_cast<double>(steady_ns() - woke) * 1e-3;
+    push_telemetry(static_cast<std::int64_t>(std::llround(now_run_s * 1e9)));
+    record_cycle(timing, compute_us);
+  }
+  // Setup errors: a few more exchanges so the disable commands reach the drives.
+  if (!outcome_.completed && !safe_stop_.triggered()) {
+    const std::uint64_t until = cycle_index_ + cycles_for(kShutdownTimeout_s);
+    while (cycle_index_ < until && std::any_of(parts_.drives.begin(), parts_.drives.end(),
+                                               [](const master::Cia402Drive* d) { return d->enabled(); })) {
+      (void)parts_.clock.wait_next_cycle();
+      cycle_index_ = parts_.master.syncs_sent();
+      parts_.master.service();
+      for (master::Cia402Drive* drive : parts_.drives) {
+        drive->update();
+        drive->disable();
+      }
+      exchange();
+    }
+  }
+  if (!outcome_.phases.empty()) outcome_.phases.back().last_cycle = cycle_index_;
+  outcome_.cycles = cycle_index_ + 1;
+  outcome_.statistics.overruns = cycle_stats_.overruns();
+  phase_.store(RunPhase::report, std::memory_order_relaxed);
+  return outcome_;
+}
+
+}  // namespace legbench::bench

@@ -1,0 +1,178 @@
+#pragma once
+// BenchLoop: the daemon's cyclic loop, one period per SYNC, through every phase of a run:
+//
+//   connect    NMT reset communication; wait for every drive's boot-up
+//   configure  identity, heartbeat and PDOs (master), then the drive profile (mode, 60C2h, 6065h, limits);
+//              NMT start; wait for every drive's first TPDO1
+//   home       each drive's units are homed at the bench's home angle (homing on the current position,
+//              in the master: cia402::homed)
+//   enable     CiA 402 walk to Operation enabled, the target held at the measured pose
+//   ramp       a rest-to-rest move from the measured pose to the scenario's start pose (bench/run/pose_ramp.h)
+//   gait       the scenario on the warped clock (plant/time_warp.h): it starts and ends at rest
+//   rest       the end pose held for a moment, so the leg settles before the power goes off
+//   disable    CiA 402 walk down to Switch on disabled
+// and `report` (the caller writes it). Any supervisor finding (bench/run/supervisor.h) ends the run in
+// a safe stop: quick stop on every drive at once, disable the cycle after, then the report.
+//
+// Time: cycle k of the run is the k-th SYNC (run time k T, T the SYNC period): the drives interpolate
+// one period per SYNC, so an overrun stretches a period rather than making the reference jump.
+// Each cycle: wait for the period (LoopClock: real time or lockstep, the loop does not know which),
+// read the drives (TPDOs of the latest SYNC), supervise, compute the phase's reference and the model
+// feed-forward, write the set-points and the hip robot's scenario clock, then one bus exchange
+// (master.cycle(), or lockstep_cycle() when the bus clock is the lockstep one: send, then wait for
+// every answer). Timing of the set-points: the drive interpolates from its previous target to the
+// new one over the period after the SYNC that latches it, so a target reaches the motor two periods
+// after it was computed; the loop therefore computes the reference for t + 2 T (and the feed-forward
+// for the middle of the period it acts in, t + 1.5 T), and the following error compares the actual
+// angle with the reference for now.
+//
+// What the loop itself does not do: allocate (after configure), block (besides the clock and the
+// lockstep exchange), lock, or log. Its rows and events go to the RunRecorder and the telemetry
+// queue through lock-free rings; the progress thread reads its atomics.
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench/config/bench_config.h"
+#include "bench/config/scenario.h"
+#include "bench/loop/cycle_stats.h"
+#include "bench/loop/loop_clock.h"
+#include "bench/run/acceptance.h"
+#include "bench/run/feedforward_model.h"
+#include "bench/run/pose_ramp.h"
+#include "bench/run/run_phase.h"
+#include "bench/run/run_recorder.h"
+#include "bench/run/safe_stop.h"
+#include "bench/run/supervisor.h"
+#include "bench/telemetry/spsc_ring.h"
+#include "bench/telemetry/telemetry_queue.h"
+#include "drivers/can/bus.h"
+#include "drivers/master/canopen_master.h"
+#include "drivers/master/drive_control.h"
+#include "plant/hip_trajectory.h"
+#include "plant/time_warp.h"
+
+namespace legbench::bench {
+
+// Contact forces from an emulated plant, pushed by the emulator's thread (the loop forwards them).
+using ContactFeed = telemetry::SpscRing<telemetry::ContactSample>;
+
+struct LoopParts {
+  master::CanopenMaster& master;
+  std::array<master::Cia402Drive*, plant::kJointCount> drives;
+  loop::LoopClock& clock;
+  can::Bus& bus;  // the master's: the hip robot's scenario clock goes out on it
+  RunRecorder& recorder;
+  telemetry::TelemetryQueue* telemetry = nullptr;  // none: no DDS
+  ContactFeed* contact = nullptr;                  // none: no plant to read (a real bench)
+};
+
+struct LoopSettings {
+  const config::Scenario* scenario = nullptr;
+  const config::BenchConfig* bench = nullptr;
+  std::optional<int> gait_cycles;           // --cycles: gait cycles instead of the scenario's
+  plant::JointVector home_angles_rad = plant::JointVector::Zero();
+  double connect_timeout_s = 5.0;           // bus time (lockstep: cycles x period)
+  double configure_timeout_s = 10.0;
+  double enable_timeout_s = 2.0;
+  double disable_timeout_s = 2.0;
+  double rest_s = 0.25;
+  int drive_status_every = 5;               // DriveStatus telemetry every Nth cycle
+};
+
+struct LoopOutcome {
+  RunStatistics statistics;
+  std::optional<Finding> stop;            // the safe stop's cause
+  std::string setup_error;                // a configuration the bench refused (bus load, identity): exit 2
+  std::vector<PhaseSpan> phases;
+  std::uint64_t cycles = 0;
+  std::uint64_t planned_gait_cycles = 0;  // loop cycles of the gait phase
+  bool completed = false;                 // reached the end of disable without a stop
+};
+
+class BenchLoop {
+ public:
+  // Throws std::invalid_argument when the settings are incomplete or the scenario cannot be run at the
+  // bench's period (e.g. a gait shorter than the lead-in).
+  BenchLoop(const LoopParts& parts, const LoopSettings& settings);
+
+  // Runs to the end (or the safe stop); on the calling thread, which should be the real-time one.
+  LoopOutcome run();
+
+  // From any thread (a signal handler's thread, the progress thread).
+  void request_stop() noexcept { stop_requested_.store(true, std::memory_order_relaxed); }
+  RunPhase phase() const { return phase_.load(std::memory_order_relaxed); }
+  std::uint64_t cycle() const { return cycle_.load(std::memory_order_relaxed); }
+  // 0..1 over the whole run as planned (connect .. disable).
+  double progress() const { return progress_.load(std::memory_order_relaxed); }
+  const loop::CycleStats& cycle_stats() const { return cycle_stats_; }
+  double period_s() const { return period_s_; }
+  std::uint64_t planned_cycles() const { return planned_cycles_; }
+
+ private:
+  struct Observation;
+
+  void enter(RunPhase phase);
+  bool step_phase();  // false: the run is over
+  void observe(CycleObservation& observation);
+  void forward_master_events(CycleObservation& observation);
+  void write_set_points(const plant::JointTrajectorySample& target, const plant::JointTrajectorySample& torque_at,
+                        const plant::HipState& hip, bool feedforward);
+  void hold_measured();
+  void wait_for_boot_ups();
+  void send_scenario_clock(const plant::WarpSample& warp);
+  void record_cycle(const loop::CycleTiming& timing, double compute_us);
+  void push_telemetry(std::int64_t run_time_ns);
+  void post_event(telemetry::Severity severity, const char* source, std::uint32_t code, std::string_view text) noexcept;
+  plant::JointVector measured() const;
+  bool all_drives(bool (master::Cia402Drive::*predicate)() const) const;
+  double phase_time_s() const { return static_cast<double>(cycle_index_ - phase_start_) * period_s_; }
+  std::uint64_t cycles_for(double seconds) const;
+
+  LoopParts parts_;
+  LoopSettings settings_;
+  const config::Scenario& scenario_;
+  const config::BenchConfig& bench_;
+  double period_s_;
+  FeedforwardModel feedforward_;
+  plant::HipTrajectory hip_;
+  plant::TimeWarp warp_;
+  SupervisorLimits limits_;
+  SafeStop safe_stop_;
+  loop::CycleStats cycle_stats_;
+  std::optional<PoseRamp> ramp_;
+  LoopOutcome outcome_;
+
+  RunPhase current_ = RunPhase::connect;
+  std::uint64_t cycle_index_ = 0;
+  std::uint64_t phase_start_ = 0;
+  std::uint64_t gait_start_ = 0;
+  std::uint64_t planned_cycles_ = 0;
+  bool phase_started_ = false;
+  bool nodes_started_ = false;
+  plant::JointVector rest_pose_ = plant::JointVector::Zero();
+  // The references computed for the next two cycles (the drives reach a target two periods later).
+  std::array<plant::JointVector, 3> target_history_{};
+  std::array<bool, 3> tracking_history_{};
+  plant::JointTrajectorySample reference_{};
+  plant::WarpSample warp_now_{};
+  Feedforward feedforward_now_{};
+  std::array<std::uint16_t, plant::kJointCount> emcy_this_cycle_{};
+  std::array<bool, plant::kJointCount> drive_fault_event_{};
+  std::array<bool, plant::kJointCount> booted_{};  // boot-up seen since the connect phase's reset
+  telemetry::ContactSample latest_contact_{};
+  telemetry::ContactSample pending_contact_{};
+  bool have_pending_contact_ = false;
+  bool have_contact_ = false;
+
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<RunPhase> phase_{RunPhase::connect};
+  std::atomic<std::uint64_t> cycle_{0};
+  std::atomic<double> progress_{0.0};
+};
+
+}  // namespace legbench::bench

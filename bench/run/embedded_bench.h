@@ -1,0 +1,60 @@
+#pragma once
+// EmbeddedBench: the bench a newcomer gets with no hardware — a virtual CAN hub and the three emulated
+// drives (drivers/emulator) with the scenario's plant (the leg, its hip motion, the ground), hosted by
+// the daemon in its own process and always stopped with it. The master then opens bus_url() like any
+// other bus: the loop does not know the drives are emulated.
+//
+// The emulated hip is a hip-motion robot on node BenchConfig::hip_node that follows the scenario clock
+// the daemon sends (drivers/hip/hip_time_pdo.h); the plant's contact forces are pushed into `contact`
+// after every SYNC (the daemon forwards them as the Contact topic: on a real bench a force plate would).
+// Lockstep: the hub does not pace the bus, and the emulator runs on SYNC-derived virtual time.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench/config/bench_config.h"
+#include "bench/config/scenario.h"
+#include "bench/run/bench_loop.h"
+#include "drivers/can/bus.h"
+#include "drivers/can/virtual_hub.h"
+#include "drivers/emulator/drive_emulator.h"
+#include "drivers/emulator/emulator_runner.h"
+#include "drivers/emulator/fault_spec.h"
+#include "plant/hip_trajectory.h"
+#include "plant/warped_motion.h"
+
+namespace legbench::bench {
+
+// Where the emulated leg stands at power-on, and so the angles the daemon homes the drives at.
+plant::JointVector embedded_home_angles(const config::Scenario& scenario);
+
+class EmbeddedBench {
+ public:
+  // Starts the hub (at a fresh socket under the temp directory) and the emulator's thread. Throws
+  // std::invalid_argument / can::BusError from the parts (a bad fault spec names itself).
+  EmbeddedBench(const config::Scenario& scenario, const config::BenchConfig& bench, bool lockstep,
+                const std::vector<emulator::FaultSpec>& faults, ContactFeed* contact);
+  ~EmbeddedBench();  // stops the emulator, then the hub
+  EmbeddedBench(const EmbeddedBench&) = delete;
+  EmbeddedBench& operator=(const EmbeddedBench&) = delete;
+
+  std::string bus_url() const { return "virtual:" + socket_path_.string(); }
+  const std::filesystem::path& socket_path() const { return socket_path_; }
+  // Stops the emulator and the hub now (idempotent); returns the hub's figures.
+  can::HubStats stop();
+
+ private:
+  std::filesystem::path socket_path_;
+  std::unique_ptr<can::VirtualHub> hub_;
+  std::unique_ptr<can::Bus> emulator_bus_;
+  plant::HipTrajectory hip_source_;
+  std::unique_ptr<plant::WarpedHipMotion> hip_;
+  std::unique_ptr<emulator::DriveEmulator> emulator_;
+  std::unique_ptr<emulator::EmulatorRunner> runner_;
+  bool stopped_ = false;
+  can::HubStats stats_{};
+};
+
+}  // namespace legbench::bench

@@ -1,0 +1,98 @@
+#pragma once
+// RunRecorder: the run's own recording in its folder, written while the run goes on, so that nothing
+// recorded is lost when a run ends badly (a safe stop, a crash of the writer's caller, SIGTERM):
+//   samples.csv   one row per loop cycle (header below), flushed every flush_rows rows and at the end
+//   events.log    one line per event, "run_time_s severity source: text", flushed at once
+// The loop hands rows and events over through lock-free rings (bench/telemetry/spsc_ring.h):
+// record() and record_event() never block, never allocate; a full ring drops the row and counts it
+// (lost(): an acceptance check). A writer thread of its own drains the rings, writes the files and
+// hands each event to on_event (for the log: spdlog is not for the loop). event() is for slow threads.
+
+#include <array>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "bench/run/run_phase.h"
+#include "bench/telemetry/spsc_ring.h"
+#include "bench/telemetry/telemetry_sample.h"
+#include "plant/leg_parameters.h"
+
+namespace legbench::bench {
+
+struct CycleRecord {
+  std::uint64_t cycle = 0;
+  double run_time_s = 0.0;
+  RunPhase phase = RunPhase::connect;
+  double scenario_time_s = 0.0;
+  std::array<double, plant::kJointCount> target_rad{};
+  std::array<double, plant::kJointCount> actual_rad{};
+  std::array<double, plant::kJointCount> feedforward_Nm{};  // commanded (joint side)
+  std::array<double, plant::kJointCount> torque_Nm{};       // actual (6077h)
+  std::array<double, plant::kJointCount> current_A{};
+  std::array<std::uint16_t, plant::kJointCount> statusword{};
+  double heel_force_y_N = 0.0;  // when the plant is known (emulated runs), else 0
+  double toe_force_y_N = 0.0;
+  double wakeup_latency_us = 0.0;
+  double compute_us = 0.0;
+};
+
+// The header of samples.csv (units in the names; angles in rad as everywhere inside).
+std::string samples_csv_header();
+
+class RunRecorder {
+ public:
+  // Creates (truncates) dir/samples.csv and dir/events.log and starts the writer; std::runtime_error
+  // naming the file if one cannot be opened.
+  // on_event runs on the writer thread for every event (from the loop or event()).
+  using EventCallback = std::function<void(const telemetry::EventSample&)>;
+  explicit RunRecorder(const std::filesystem::path& dir, std::size_t capacity = 16384, std::size_t flush_rows = 500,
+                       EventCallback on_event = {});
+  ~RunRecorder();  // finish()
+  RunRecorder(const RunRecorder&) = delete;
+  RunRecorder& operator=(const RunRecorder&) = delete;
+
+  // The loop thread only.
+  bool record(const CycleRecord& row) noexcept;
+  bool record_event(const telemetry::EventSample& event) noexcept;
+  // Any other thread.
+  void event(double run_time_s, std::string_view severity, std::string_view source, std::string_view text);
+  // Drains the ring, flushes and closes both files, stops the writer. Idempotent.
+  void finish();
+
+  std::uint64_t rows_written() const { return written_.load(std::memory_order_acquire); }
+  std::uint64_t lost() const { return ring_.overflow_count() + event_ring_.overflow_count(); }
+  const std::filesystem::path& samples_path() const { return samples_path_; }
+  const std::filesystem::path& events_path() const { return events_path_; }
+
+ private:
+  void writer_main();
+  void write_row(const CycleRecord& row);
+  void write_event(const telemetry::EventSample& event);
+  bool drain();  // true when anything was written
+
+  std::filesystem::path samples_path_;
+  std::filesystem::path events_path_;
+  std::ofstream samples_;
+  std::ofstream events_;
+  std::mutex events_mutex_;
+  telemetry::SpscRing<CycleRecord> ring_;
+  telemetry::SpscRing<telemetry::EventSample> event_ring_;
+  EventCallback on_event_;
+  std::size_t since_flush_ = 0;
+  std::size_t flush_rows_;
+  std::atomic<std::uint64_t> written_{0};
+  std::atomic<bool> stop_{false};
+  std::mutex wake_mutex_;
+  std::condition_variable wake_;
+  std::thread writer_;
+  bool finished_ = false;
+};
+
+}  // namespace legbench::bench

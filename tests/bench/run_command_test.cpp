@@ -1,0 +1,225 @@
+// `legbench run`, as the built binary on the embedded emulator in lockstep: a passing acceptance run
+// with its folder (report, recording), determinism (two runs record the same samples), a fault
+// rehearsed end to end (safe stop, exit 3, the reason in the report, nothing recorded lost), SIGTERM,
+// bad input (exit 2), and the telemetry on DDS as a real Cyclone participant sees it.
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "bench/telemetry/dds_recorder.h"
+#include "tests/support/run_command.h"
+#include "tests/support/test_directory.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using legbench::test::CliRun;
+using legbench::test::run_legbench;
+using legbench::test::shell_quote;
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The one run folder under `out`.
+fs::path run_folder(const fs::path& out) {
+  std::vector<fs::path> folders;
+  for (const auto& entry : fs::directory_iterator(out)) folders.push_back(entry.path());
+  EXPECT_EQ(folders.size(), 1u);
+  return folders.empty() ? fs::path() : folders.front();
+}
+
+nlohmann::json report_of(const fs::path& folder) { return nlohmann::json::parse(read(folder / "report.json")); }
+
+const nlohmann::json* check(const nlohmann::json& report, const std::string& name) {
+  for (const auto& c : report["verdict"]["checks"]) {
+    if (c["name"] == name) return &c;
+  }
+  return nullptr;
+}
+
+// samples.csv without the columns that depend on the host (compute time; the wake-up latency is 0 in
+// lockstep anyway): what a deterministic run must repeat exactly.
+std::string deterministic_samples(const fs::path& folder) {
+  std::ifstream in(folder / "samples.csv");
+  std::string out;
+  for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+  return cells;
+}
+
+std::vector<std::string> last_row(const fs::path& folder) {
+  std::ifstream in(folder / "samples.csv");
+  std::string last;
+  for (std::string line; std::getline(in, line);) last = line;
+  return split(last);
+}
+
+std::string column(const fs::path& folder, const std::vector<std::string>& row, const std::string& name) {
+  std::ifstream in(folder / "samples.csv");
+  std::string header;
+  std::getline(in, header);
+  const std::vector<std::string> names = split(header);
+  const auto it = std::find(names.begin(), names.end(), name);
+  EXPECT_NE(it, names.end()) << name;
+  const std::size_t index = static_cast<std::size_t>(it - names.begin());
+  return index < row.size() ? row[index] : "";
+}
+
+class RunCommand : public ::testing::Test {
+ protected:
+  legbench::test::TestDirectory dir_{"legbench_run_"};
+  CliRun legbench(const std::string& args) { return run_legbench(args, dir_.dir()); }
+  fs::path out(const std::string& name) const { return dir_.dir() / name; }
+};
+
+TEST_F(RunCommand, HelpIsTheManual) {
+  const CliRun run = legbench("run --help");
+  EXPECT_EQ(run.exit_code, 0);
+  for (const char* text : {"Examples:", "--lockstep", "--cycles", "--fault", "--config", "--bus", "--domain", "--quiet",
+                           "Exit status", "connect, configure, home, enable, ramp, gait, rest, disable, report"}) {
+    EXPECT_NE(run.out.find(text), std::string::npos) << text;
+  }
+}
+
+TEST_F(RunCommand, AnAcceptanceRunPassesAndLeavesItsFolder) {
+  const CliRun run = legbench("run scenarios/acceptance_gait.yaml --lockstep --cycles 1 --no-dds --out " +
+                              shell_quote(out("a").string()));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find(": PASS"), std::string::npos) << run.out;
+  const fs::path folder = run_folder(out("a"));
+  for (const char* file : {"report.json", "summary.txt", "samples.csv", "events.log", "scenario.yaml"}) {
+    EXPECT_TRUE(fs::exists(folder / file)) << file;
+  }
+  const nlohmann::json report = report_of(folder);
+  EXPECT_EQ(report["verdict"]["passed"], true);
+  EXPECT_EQ(report["mode"], "lockstep");
+  EXPECT_TRUE(report["stop"].is_null());
+  std::vector<std::string> phases;
+  for (const auto& p : report["phases"]) phases.push_back(p["phase"]);
+  EXPECT_EQ(phases, (std::vector<std::string>{"connect", "configure", "home", "enable", "ramp", "gait", "rest", "disable"}));
+  const nlohmann::json* knee = check(report, "following_error_knee");
+  ASSERT_NE(knee, nullptr);
+  EXPECT_GT((*knee)["measured"].get<double>(), 0.0);  // it was measured, not left at zero
+  EXPECT_LT((*knee)["measured"].get<double>(), 0.5);
+  EXPECT_EQ(report["recording"]["lost"], 0);
+  // One row per cycle, every cycle of the run.
+  const std::string samples = read(folder / "samples.csv");
+  EXPECT_EQ(static_cast<std::uint64_t>(std::count(samples.begin(), samples.end(), '\n')),
+            report["cycles"].get<std::uint64_t>() + 1);
+}
+
+TEST_F(RunCommand, TwoLockstepRunsRecordTheSameSamples) {
+  for (const char* name : {"a", "b"}) {
+    const CliRun run = legbench("run scenarios/acceptance_gait.yaml --lockstep --cycles 1 --no-dds --quiet --out " +
+                                shell_quote(out(name).string()));
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+  }
+  const std::string a = deterministic_samples(run_folder(out("a")));
+  const std::string b = deterministic_samples(run_folder(out("b")));
+  EXPECT_GT(a.size(), 100000u);
+  EXPECT_TRUE(a == b) << "the lockstep runs differ";
+}
+
+TEST_F(RunCommand, AFaultEndsInASafeStopWithTheReasonAndKeepsTheRecording) {
+  const CliRun run = legbench("run scenarios/acceptance_gait.yaml --lockstep --cycles 1 --no-dds --quiet "
+                              "--fault knee:following-error@1.0 --out " + shell_quote(out("f").string()));
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  const fs::path folder = run_folder(out("f"));
+  const nlohmann::json report = report_of(folder);
+  EXPECT_EQ(report["verdict"]["passed"], false);
+  ASSERT_FALSE(report["stop"].is_null());
+  const std::string reason = report["stop"]["reason"];
+  EXPECT_TRUE(reason == "drive_emcy" || reason == "drive_fault") << reason;
+  EXPECT_NE(report["stop"]["detail"].get<std::string>().find("knee"), std::string::npos);
+  EXPECT_NE(read(folder / "events.log").find("8611"), std::string::npos);
+  // The drives are off at the end: the last recorded statusword of each reads Switch on disabled or Fault.
+  const std::vector<std::string> last = last_row(folder);
+  for (const char* joint : {"knee", "ankle_pf", "ankle_ie"}) {
+    const unsigned statusword = static_cast<unsigned>(std::stoul(column(folder, last, std::string(joint) + "_statusword")));
+    const unsigned state = statusword & 0x4Fu;
+    EXPECT_TRUE(state == 0x40u || state == 0x08u) << joint << " statusword " << statusword;
+  }
+  EXPECT_EQ(report["recording"]["lost"], 0);
+}
+
+TEST_F(RunCommand, SigtermStopsTheRunSafelyAndTheReportSaysSo) {
+  // A long lockstep run, stopped once it records (the waits bound when the signal comes; nothing is
+  // timed): exit 3, operator_stop in the report, and the cycles up to then recorded.
+  const CliRun run = legbench::test::run_command(
+      "cd " + shell_quote(LEGBENCH_SOURCE_DIR) + " && " + shell_quote(LEGBENCH_CLI) +
+          " run scenarios/acceptance_gait.yaml --lockstep --cycles 50 --no-dds --quiet --out " +
+          shell_quote(out("s").string()) +
+          " & pid=$!; for i in $(seq 200); do ls " + shell_quote(out("s").string()) +
+          "/*/samples.csv >/dev/null 2>&1 && break; sleep 0.1; done; sleep 0.5; kill -TERM $pid; wait $pid",
+      dir_.dir());
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  const fs::path folder = run_folder(out("s"));
+  const nlohmann::json report = report_of(folder);
+  EXPECT_EQ(report["stop"]["reason"], "operator_stop");
+  const std::string samples = read(folder / "samples.csv");
+  EXPECT_EQ(static_cast<std::uint64_t>(std::count(samples.begin(), samples.end(), '\n')),
+            report["cycles"].get<std::uint64_t>() + 1);
+}
+
+TEST_F(RunCommand, BadInputIsExit2) {
+  const CliRun missing = legbench("run scenarios/no_such.yaml --lockstep --no-dds --out " + shell_quote(out("x").string()));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("scenarios/no_such.yaml: cannot open"), std::string::npos) << missing.err;
+  const CliRun fault = legbench("run scenarios/acceptance_gait.yaml --bus socketcan:can0 --fault knee:silent --no-dds");
+  EXPECT_EQ(fault.exit_code, 2);
+  EXPECT_NE(fault.err.find("--fault"), std::string::npos) << fault.err;
+  const CliRun spec = legbench("run scenarios/acceptance_gait.yaml --lockstep --fault knee:explode --no-dds");
+  EXPECT_EQ(spec.exit_code, 2);
+  EXPECT_NE(spec.err.find("explode"), std::string::npos) << spec.err;
+}
+
+TEST_F(RunCommand, TelemetryReachesADdsReaderWithOneRunIdAndNoGaps) {
+  const std::uint32_t domain = 100 + static_cast<std::uint32_t>(::getpid() % 100);
+  legbench::telemetry::DdsRecorder recorder({.domain_id = domain});
+  const CliRun run = legbench("run scenarios/acceptance_gait.yaml --lockstep --cycles 1 --quiet --domain " +
+                              std::to_string(domain) + " --out " + shell_quote(out("d").string()));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json report = report_of(run_folder(out("d")));
+  const std::uint64_t cycles = report["cycles"];
+  ASSERT_TRUE(recorder.wait_until([&](const legbench::telemetry::DdsRecorder& r) {
+    return r.joint_states().size() >= cycles && !r.acceptance_results().empty();
+  }, std::chrono::seconds(20)));
+  const auto& states = recorder.joint_states();
+  ASSERT_EQ(states.size(), cycles);
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    ASSERT_EQ(states[i].seq, i);
+    ASSERT_EQ(states[i].run_id, report["run_id"].get<std::string>());
+  }
+  EXPECT_TRUE(recorder.acceptance_results().back().sample.passed);
+  EXPECT_FALSE(recorder.drive_statuses().empty());
+  EXPECT_FALSE(recorder.contacts().empty());
+  EXPECT_FALSE(recorder.events().empty());
+}
+
+}  // namespace

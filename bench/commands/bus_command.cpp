@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "bench/commands/command.h"
+#include "bench/commands/stop_signals.h"
 #include "bench/config/config_error.h"
 #include "drivers/can/bus.h"
 #include "drivers/can/bus_error.h"
@@ -148,47 +149,6 @@ class MonotonicTimer {
     std::uint64_t expirations = 0;
     return ::read(fd_.get(), &expirations, sizeof expirations) == static_cast<ssize_t>(sizeof expirations) &&
            expirations > 0;
-  }
-
- private:
-  FileDescriptor fd_;
-};
-
-// ------------------------------------------------------------------------------ stop signals
-
-// SIGINT and SIGTERM as a readable descriptor. Made before any thread starts, so every thread
-// inherits the blocked mask and the signals wait for the main loop instead of killing the process
-// or interrupting a system call in the hub's thread. The mask stays for the life of the process: a
-// second Ctrl-C while shutting down does not cut the shutdown short (SIGKILL still does).
-class StopSignals {
- public:
-  StopSignals() {
-    sigset_t set;
-    ::sigemptyset(&set);
-    ::sigaddset(&set, SIGINT);
-    ::sigaddset(&set, SIGTERM);
-    if (const int error = ::pthread_sigmask(SIG_BLOCK, &set, nullptr); error != 0) {
-      errno = error;
-      throw_system_error("pthread_sigmask");
-    }
-    // An inherited SIG_IGN (a shell starts background jobs with SIGINT ignored) would discard the
-    // signals before signalfd sees them, and `kill -INT` could not stop a recording. candump and
-    // canplayer install their handlers regardless; so do we (blocked first, so nothing is lost).
-    struct sigaction default_action {};
-    default_action.sa_handler = SIG_DFL;
-    ::sigemptyset(&default_action.sa_mask);
-    ::sigaction(SIGINT, &default_action, nullptr);
-    ::sigaction(SIGTERM, &default_action, nullptr);
-    fd_.reset(::signalfd(-1, &set, SFD_NONBLOCK | SFD_CLOEXEC));
-    if (!fd_) throw_system_error("signalfd");
-  }
-  int fd() const { return fd_.get(); }
-
-  // The signal that has arrived (SIGINT, SIGTERM), or 0.
-  int take() {
-    signalfd_siginfo info{};
-    if (::read(fd_.get(), &info, sizeof info) != static_cast<ssize_t>(sizeof info)) return 0;
-    return static_cast<int>(info.ssi_signo);
   }
 
  private:

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "bench/commands/command.h"
+#include "bench/commands/stop_signals.h"
 #include "bench/config/drive_data.h"
 #include "bench/config/scenario.h"
 #include "drivers/can/bus.h"
@@ -109,37 +110,6 @@ std::array<canopen::NodeId, emulator::kAxisCount> parse_nodes(const std::string&
   }
   return nodes;
 }
-
-// SIGINT / SIGTERM blocked (every thread started later inherits the mask) and read from a signalfd.
-class StopSignals {
- public:
-  StopSignals() {
-    sigset_t set;
-    ::sigemptyset(&set);
-    ::sigaddset(&set, SIGINT);
-    ::sigaddset(&set, SIGTERM);
-    if (const int error = ::pthread_sigmask(SIG_BLOCK, &set, nullptr); error != 0) {
-      throw std::runtime_error(can::system_error_text("pthread_sigmask", error));
-    }
-    // A shell starts background jobs with SIGINT ignored; blocked first, nothing is lost by resetting it.
-    struct sigaction default_action {};
-    default_action.sa_handler = SIG_DFL;
-    ::sigemptyset(&default_action.sa_mask);
-    ::sigaction(SIGINT, &default_action, nullptr);
-    ::sigaction(SIGTERM, &default_action, nullptr);
-    fd_.reset(::signalfd(-1, &set, SFD_NONBLOCK | SFD_CLOEXEC));
-    if (!fd_) throw std::runtime_error(can::system_error_text("signalfd", errno));
-  }
-  int fd() const { return fd_.get(); }
-  int take() {
-    signalfd_siginfo info{};
-    if (::read(fd_.get(), &info, sizeof info) != static_cast<ssize_t>(sizeof info)) return 0;
-    return static_cast<int>(info.ssi_signo);
-  }
-
- private:
-  can::FileDescriptor fd_;
-};
 
 void log_event(const EmulatorEvent& event) {
   const std::string_view joint = plant::kJointNames[static_cast<std::size_t>(event.axis)];

@@ -2,8 +2,7 @@
 // the bus (or hosts the embedded emulator), brings the drives up, runs the loop through every phase
 // (bench/run/bench_loop.h), streams telemetry over DDS, records the run into its folder and judges it.
 
-#include <pthread.h>
-#include <signal.h>
+#include <poll.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,6 +21,7 @@
 #include <spdlog/spdlog.h>
 
 #include "bench/commands/command.h"
+#include "bench/commands/stop_signals.h"
 #include "bench/config/bench_config.h"
 #include "bench/config/config_error.h"
 #include "bench/config/scenario.h"
@@ -86,33 +86,16 @@ std::string host_name() {
   return name;
 }
 
-// SIGINT / SIGTERM become a stop request for the loop: blocked in every thread (block_stop_signals()
-// runs before the first thread is made, and threads inherit the mask), taken by one thread that waits.
-// A signal that comes before the loop runs waits, pending, and stops the loop as soon as it starts.
-sigset_t stop_signals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  return set;
-}
-
-void block_stop_signals() {
-  const sigset_t set = stop_signals();
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
-}
-
+// SIGINT / SIGTERM (StopSignals, made before the first thread) become a stop request for the loop,
+// taken by a thread of their own. A signal that comes before the loop runs waits, pending, and stops
+// the loop as soon as it starts.
 class SignalWatcher {
  public:
-  explicit SignalWatcher(bench::BenchLoop& loop) : set_(stop_signals()) {
-    thread_ = std::thread([this, &loop] {
-      const timespec poll{0, 100'000'000};
+  SignalWatcher(StopSignals& signals, bench::BenchLoop& loop) {
+    thread_ = std::thread([this, &signals, &loop] {
       while (!done_.load()) {
-        const int signal = sigtimedwait(&set_, nullptr, &poll);
-        if (signal == SIGINT || signal == SIGTERM) {
-          loop.request_stop();
-          signalled_.store(signal);
-        }
+        pollfd fd{signals.fd(), POLLIN, 0};
+        if (::poll(&fd, 1, 100) > 0 && signals.take() != 0) loop.request_stop();
       }
     });
   }
@@ -120,12 +103,9 @@ class SignalWatcher {
     done_.store(true);
     thread_.join();
   }
-  int signalled() const { return signalled_.load(); }
 
  private:
-  sigset_t set_{};
   std::atomic<bool> done_{false};
-  std::atomic<int> signalled_{0};
   std::thread thread_;
 };
 
@@ -228,10 +208,8 @@ master::DriveConfig drive_config(const config::BenchConfig& bench, int joint) {
   return config;
 }
 
-bench::LatencyFigures figures(const loop::LatencySummary& s) { return {s.p50_us, s.p99_us, s.p999_us, s.max_us}; }
-
 int run_daemon(const RunOptions& options) {
-  block_stop_signals();
+  StopSignals stop_signals;  // before any thread
   const auto wall_start = std::chrono::steady_clock::now();
   const std::time_t started = std::time(nullptr);
   const config::Scenario scenario = config::load_scenario(options.scenario);
@@ -345,7 +323,7 @@ int run_daemon(const RunOptions& options) {
   bench::BenchLoop loop(parts, settings);
   bench::LoopOutcome outcome;
   {
-    SignalWatcher signals(loop);
+    SignalWatcher signals(stop_signals, loop);
     ProgressReporter progress(loop, queue.get(), bench.bench, scenario.name, options.quiet);
     outcome = loop.run();
   }
@@ -394,8 +372,8 @@ int run_daemon(const RunOptions& options) {
     summary.stop_detail = outcome.setup_error;
   }
   summary.verdict = verdict;
-  summary.wakeup_latency = figures(cycles.wakeup_latency);
-  summary.compute_time = figures(cycles.compute_time);
+  summary.wakeup_latency = cycles.wakeup_latency;
+  summary.compute_time = cycles.compute_time;
   summary.overruns = cycles.overruns;
   if (publisher) {
     const telemetry::DdsPublisherStats stats = publisher->stats();

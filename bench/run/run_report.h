@@ -9,17 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "bench/loop/cycle_stats.h"
 #include "bench/run/acceptance.h"
 #include "bench/run/run_phase.h"
 
 namespace legbench::bench {
 
-struct LatencyFigures {
-  double p50_us = 0.0;
-  double p99_us = 0.0;
-  double p999_us = 0.0;
-  double max_us = 0.0;
-};
+// p50 / p99 / p99.9 / max in microseconds, as the loop's statistics give them.
+using LatencyFigures = loop::LatencySummary;
 
 struct RunSummary {
   std::string run_id;

@@ -187,6 +187,11 @@ class ProgressReporter {
 master::MasterConfig master_config(const config::BenchConfig& bench) {
   master::MasterConfig config;
   config.sync_period = std::chrono::milliseconds(bench.sync_period_ms);
+  // Lockstep: how long (wall time) the exchange waits for a drive before it counts it missing. Long: an
+  // emulated drive that is only starved of CPU (a loaded CI machine) must not make virtual time run on
+  // without it, which would make the run depend on the host; a drive that is really silent is found
+  // all the same, 10 s later.
+  config.lockstep_guard = std::chrono::seconds(10);
   for (int j = 0; j < plant::kJointCount; ++j) {
     master::NodeConfig node;
     node.node = *canopen::NodeId::from(static_cast<unsigned>(bench.nodes[j]));

@@ -70,6 +70,7 @@ struct RunOptions {
 // that dies cannot leave a leg enabled on its last target.
 constexpr std::uint16_t kRpdoWatchdog_ms = 50;
 constexpr auto kMasterHeartbeatConsumer = std::chrono::milliseconds(300);
+constexpr auto kLockstepHeartbeatConsumer = std::chrono::milliseconds(1000);
 constexpr std::size_t kContactFeedCapacity = 1024;
 
 std::string utc_stamp(std::time_t t, const char* format) {
@@ -184,7 +185,7 @@ class ProgressReporter {
   std::thread thread_;
 };
 
-master::MasterConfig master_config(const config::BenchConfig& bench) {
+master::MasterConfig master_config(const config::BenchConfig& bench, bool lockstep) {
   master::MasterConfig config;
   config.sync_period = std::chrono::milliseconds(bench.sync_period_ms);
   // Lockstep: how long (wall time) the exchange waits for a drive before it counts it missing. Long: an
@@ -196,6 +197,11 @@ master::MasterConfig master_config(const config::BenchConfig& bench) {
     master::NodeConfig node;
     node.node = *canopen::NodeId::from(static_cast<unsigned>(bench.nodes[j]));
     node.master_heartbeat_consumer_time = kMasterHeartbeatConsumer;
+    // Lockstep: the drives' heartbeats are watched on virtual time with a longer window. Under CPU
+    // contention (a loaded CI machine) a lockstep run was seen to lose them for 300 ms of virtual time
+    // (twice in some 25 runs, root cause not found yet, see the session note); a silent drive is also
+    // caught by the exchange's own wait.
+    if (lockstep) node.heartbeat_consumer_time = kLockstepHeartbeatConsumer;
     node.pdos = master::cyclic_pdos_for(cia402::Mode::cyclic_sync_position);
     node.pdos.rpdo1_event_timer_ms = kRpdoWatchdog_ms;
     config.nodes.push_back(node);
@@ -283,7 +289,7 @@ int run_daemon(const RunOptions& options) {
   } else {
     bus_clock = std::make_unique<master::SteadyBusClock>();
   }
-  master::CanopenMaster master(*bus, *bus_clock, master_config(bench));
+  master::CanopenMaster master(*bus, *bus_clock, master_config(bench, options.lockstep));
   std::vector<std::unique_ptr<master::Cia402Drive>> drives;
   for (int j = 0; j < plant::kJointCount; ++j) {
     drives.push_back(std::make_unique<master::Cia402Drive>(

@@ -201,7 +201,7 @@ TEST_F(RunCommand, BadInputIsExit2) {
 
 TEST_F(RunCommand, TelemetryReachesADdsReaderWithOneRunIdAndNoGaps) {
   const std::uint32_t domain = 100 + static_cast<std::uint32_t>(::getpid() % 100);
-  legbench::telemetry::DdsRecorder recorder({.domain_id = domain});
+  legbench::telemetry::DdsRecorder recorder({.domain_id = domain, .run_id = ""});  // every run: the test checks there is one
   const CliRun run = legbench("run scenarios/acceptance_gait.yaml --lockstep --cycles 1 --quiet --domain " +
                               std::to_string(domain) + " --out " + shell_quote(out("d").string()));
   ASSERT_EQ(run.exit_code, 0) << run.err;

@@ -214,13 +214,13 @@ void Cia402Drive::update() {
   }
 }
 
-bool Cia402Drive::set_position(double joint_angle_rad, double torque_feedforward_Nm) {
-  if (!enabled() || homing_active()) return true;  // held at the actual position
+template <class T>
+bool Cia402Drive::write_target_and_offset(std::optional<std::size_t> target_index, const cia402::Converted<T>& target,
+                                          double torque_feedforward_Nm) {
   bool in_range = true;
-  if (rpdo_position_) {
-    const auto position = cia402::position_to_drive(units_, joint_angle_rad);
-    in_range = position.ok();
-    write_rpdo(rpdo_position_, position.value);
+  if (target_index) {
+    in_range = target.ok();
+    write_rpdo(target_index, target.value);
   }
   if (rpdo_torque_offset_) {
     const auto torque = cia402::torque_to_drive(units_, torque_feedforward_Nm);
@@ -231,21 +231,15 @@ bool Cia402Drive::set_position(double joint_angle_rad, double torque_feedforward
   return in_range;
 }
 
+bool Cia402Drive::set_position(double joint_angle_rad, double torque_feedforward_Nm) {
+  if (!enabled() || homing_active()) return true;  // held at the actual position
+  return write_target_and_offset(rpdo_position_, cia402::position_to_drive(units_, joint_angle_rad), torque_feedforward_Nm);
+}
+
 bool Cia402Drive::set_velocity(double joint_velocity_radps, double torque_feedforward_Nm) {
   if (!enabled() || homing_active()) return true;
-  bool in_range = true;
-  if (rpdo_velocity_) {
-    const auto velocity = cia402::velocity_to_drive(units_, joint_velocity_radps);
-    in_range = velocity.ok();
-    write_rpdo(rpdo_velocity_, velocity.value);
-  }
-  if (rpdo_torque_offset_) {
-    const auto torque = cia402::torque_to_drive(units_, torque_feedforward_Nm);
-    in_range = in_range && torque.ok();
-    write_rpdo(rpdo_torque_offset_, torque.value);
-  }
-  if (!in_range) ++saturated_;
-  return in_range;
+  return write_target_and_offset(rpdo_velocity_, cia402::velocity_to_drive(units_, joint_velocity_radps),
+                                 torque_feedforward_Nm);
 }
 
 bool Cia402Drive::set_torque(double joint_torque_Nm) {

@@ -117,6 +117,10 @@ class Cia402Drive {
 
  private:
   void write_rpdo(std::optional<std::size_t> index, std::int64_t value);
+  // The mode's target (when mapped) and the torque offset; false (and counted) when either saturated.
+  template <class T>
+  bool write_target_and_offset(std::optional<std::size_t> target_index, const cia402::Converted<T>& target,
+                               double torque_feedforward_Nm);
   void step_homing();
   void check_mode(cia402::Mode expected, std::uint32_t batch, bool finish_configuration);
 

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/drivers/emulator/axis_commands.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -80,15 +82,7 @@ class InertiaRig {
   double max_current_demand_ = 0.0;
 };
 
-AxisCommand csp(std::int32_t target, std::int32_t velocity_offset = 0, std::int16_t torque_offset = 0) {
-  AxisCommand c;
-  c.enabled = true;
-  c.set_points.mode = cia402::Mode::cyclic_sync_position;
-  c.set_points.target_position = target;
-  c.set_points.velocity_offset = velocity_offset;
-  c.set_points.torque_offset = torque_offset;
-  return c;
-}
+using test::csp;
 
 // Given the knee at rest and enabled, when the target steps by 40 increments (0.03 deg, small enough
 // that the current demand stays below the 8.52 A limit: the loops' linear response), then the joint

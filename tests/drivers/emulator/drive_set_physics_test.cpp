@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/drivers/emulator/axis_commands.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -57,15 +59,7 @@ struct Bench {
   std::optional<DriveSetPhysics> set;
 };
 
-AxisCommand csp(std::int32_t target, std::int32_t velocity_offset = 0, std::int16_t torque_offset = 0) {
-  AxisCommand c;
-  c.enabled = true;
-  c.set_points.mode = cia402::Mode::cyclic_sync_position;
-  c.set_points.target_position = target;
-  c.set_points.velocity_offset = velocity_offset;
-  c.set_points.torque_offset = torque_offset;
-  return c;
-}
+using test::csp;
 
 // Given the leg at knee 30 deg, ankle_pf -10 deg, ankle_ie 5 deg, when the three axes hold those
 // positions in csp without feed-forward, then the velocity integrators take the gravity load: after

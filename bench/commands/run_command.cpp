@@ -24,6 +24,7 @@
 #include "bench/commands/stop_signals.h"
 #include "bench/config/bench_config.h"
 #include "bench/config/config_error.h"
+#include "bench/config/leg_parameters_yaml.h"
 #include "bench/config/scenario.h"
 #include "bench/loop/cycle_stats.h"
 #include "bench/loop/lockstep_clock.h"
@@ -32,6 +33,9 @@
 #include "bench/run/acceptance.h"
 #include "bench/run/bench_loop.h"
 #include "bench/run/embedded_bench.h"
+#include "bench/run/model_check.h"
+#include "bench/run/recorded_statistics.h"
+#include "bench/run/samples_table.h"
 #include "bench/run/run_recorder.h"
 #include "bench/run/run_report.h"
 #include "bench/telemetry/cyclone_config.h"
@@ -64,6 +68,7 @@ struct RunOptions {
   bool quiet = false;
   bool no_dds = false;
   std::vector<std::string> faults;
+  std::string plant;  // leg overrides for the embedded emulator
 };
 
 // RPDO1 is watched by the drives: no set-point for this long and they fault (EMCY 8250h), so a daemon
@@ -219,6 +224,31 @@ master::DriveConfig drive_config(const config::BenchConfig& bench, int joint) {
   return config;
 }
 
+// What is judged from the run's own recording: the motor duty and stance force
+// (bench/run/recorded_statistics.h) and the model check (bench/run/model_check.h); a run with no gait
+// in it (a safe stop before) has no model check.
+void model_check_into(bench::RunStatistics& statistics, const fs::path& run_dir, const config::Scenario& scenario,
+                      const config::BenchConfig& bench) {
+  try {
+    const bench::SamplesTable samples = bench::SamplesTable::read_csv(run_dir / "samples.csv");
+    bench::add_recorded_statistics(statistics, samples, bench.drives, scenario.contact.has_value());
+    const bench::ModelCheckResult check = bench::check_model(samples, scenario.parameters, bench.drives, scenario.hip_motion(),
+                                                                  scenario.contact.has_value());
+    if (check.samples == 0) return;
+    bench::write_model_check_csv(run_dir / "model_check.csv", samples, check);
+    statistics.model_checked = true;
+    statistics.torque_residual_rms_Nm = check.rms_residual_Nm;
+    statistics.torque_residual_peak_Nm = check.peak_residual_Nm;
+    statistics.torque_residual_fraction = check.rms_fraction();
+    spdlog::info("model check over {} cycles: torque residual RMS {:.3f} / {:.3f} / {:.3f} N m, peak {:.3f} / {:.3f} / {:.3f} N m, "
+                 "peak reported {:.3f} / {:.3f} / {:.3f} N m", check.samples, check.rms_residual_Nm[0], check.rms_residual_Nm[1],
+                 check.rms_residual_Nm[2], check.peak_residual_Nm[0], check.peak_residual_Nm[1], check.peak_residual_Nm[2],
+                 check.peak_reported_Nm[0], check.peak_reported_Nm[1], check.peak_reported_Nm[2]);
+  } catch (const std::exception& error) {
+    spdlog::error("model check: {}", error.what());
+  }
+}
+
 int run_daemon(const RunOptions& options) {
   StopSignals stop_signals;  // before any thread
   const auto wall_start = std::chrono::steady_clock::now();
@@ -235,6 +265,11 @@ int run_daemon(const RunOptions& options) {
   if (options.lockstep && bench.bus.rfind("socketcan:", 0) == 0) {
     throw config::ConfigError("--lockstep: real drives on " + bench.bus + " run in real time; lockstep needs emulated drives");
   }
+  if (!bench.embedded() && !options.plant.empty()) {
+    throw config::ConfigError("--plant: changes the embedded emulator's leg; with --bus " + bench.bus + " there is none");
+  }
+  const plant::LegParameters emulated_leg =
+      options.plant.empty() ? scenario.parameters : config::load_leg_overrides(options.plant, scenario.parameters, bench.drives);
   std::vector<emulator::FaultSpec> faults;
   for (const std::string& text : options.faults) {
     try {
@@ -270,7 +305,7 @@ int run_daemon(const RunOptions& options) {
   std::unique_ptr<bench::EmbeddedBench> embedded;
   std::string bus_url = bench.bus;
   if (bench.embedded()) {
-    embedded = std::make_unique<bench::EmbeddedBench>(scenario, bench, options.lockstep, faults, &contact);
+    embedded = std::make_unique<bench::EmbeddedBench>(scenario, emulated_leg, bench, options.lockstep, faults, &contact);
     bus_url = embedded->bus_url();
   }
   std::unique_ptr<can::Bus> bus;
@@ -347,6 +382,7 @@ int run_daemon(const RunOptions& options) {
   reader.read(loop.cycle_stats(), cycles);
   outcome.statistics.wakeup_latency_p999_s = cycles.wakeup_latency.p999_us * 1e-6;
   if (queue) outcome.statistics.telemetry_loss = queue->counts().loop_overflows + queue->counts().status_overflows;
+  model_check_into(outcome.statistics, run_dir, scenario, bench);
   bench::RunFacts facts{.planned_gait_cycles = outcome.planned_gait_cycles,
                         .safe_stopped = outcome.stop.has_value() || !outcome.setup_error.empty(),
                         .real_time = !options.lockstep};
@@ -443,6 +479,11 @@ void register_run_command(CLI::App& app, CommandContext& context) {
                   "Inject a fault into the embedded emulator (repeatable), as `legbench emulate --fault`: "
                   "JOINT_OR_NODE:KIND[@TIME_s], e.g. knee:following-error@2.5")
       ->type_name("SPEC");
+  run->add_option("--plant", options->plant,
+                  "Embedded emulator only: a YAML file whose `parameters:` map (keys as in a scenario's) changes the "
+                  "emulated leg, while the daemon keeps the scenario's model (rehearses a failing model check), "
+                  "e.g. `parameters: {masses_kg: [2.26, 1.34, 1.34]}`")
+      ->type_name("LEG.yaml");
   run->footer(
       "Examples:\n"
       "  legbench run scenarios/acceptance_gait.yaml\n"

@@ -160,4 +160,14 @@ LegParameterOverrides apply_leg_parameters(const std::string& file, const YAML::
   return overrides;
 }
 
+plant::LegParameters load_leg_overrides(const std::string& file, const plant::LegParameters& base,
+                                        const plant::DriveSet& drives) {
+  const YAML::Node root = load_yaml_file(file, file);
+  const YamlMap map(file, root, "", {"parameters"});
+  if (!map.has("parameters")) fail_at(file, root, "parameters", "missing: the leg parameters to change (a map)");
+  plant::LegParameters leg = base;
+  (void)apply_leg_parameters(file, map.get("parameters"), "parameters", drives, leg);
+  return leg;
+}
+
 }  // namespace legbench::config

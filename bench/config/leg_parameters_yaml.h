@@ -36,4 +36,10 @@ struct LegParameterOverrides {
 LegParameterOverrides apply_leg_parameters(const std::string& file, const YAML::Node& node, const std::string& path,
                                            const plant::DriveSet& drives, plant::LegParameters& parameters);
 
+// A file whose top-level `parameters:` map (the keys above) is applied over `base`: how an emulated leg
+// is made to differ from the model the daemon uses (`legbench run --plant FILE`). ConfigError naming
+// the file, line and key.
+plant::LegParameters load_leg_overrides(const std::string& file, const plant::LegParameters& base,
+                                        const plant::DriveSet& drives);
+
 }  // namespace legbench::config

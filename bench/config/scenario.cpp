@@ -250,7 +250,8 @@ std::array<double, plant::kJointCount> parse_per_joint(const YamlMap& parent, st
 AcceptanceLimits parse_acceptance(const std::string& file, const YAML::Node& node) {
   const YamlMap acceptance(file, node, "acceptance",
                            {"following_error_max_deg", "current_max_A", "overruns_max", "wakeup_latency_p999_max_us",
-                            "telemetry_loss_max"});
+                            "telemetry_loss_max", "torque_residual_rms_max_Nm", "torque_residual_peak_max_Nm",
+                            "torque_residual_fraction_max", "motor_duty_max", "stance_force_min_N", "stance_force_max_N"});
   AcceptanceLimits out;
   if (acceptance.has("following_error_max_deg")) {
     out.following_error_max_rad = parse_per_joint(acceptance, "following_error_max_deg", kDegToRad, 0.0, "deg");
@@ -262,6 +263,26 @@ AcceptanceLimits parse_acceptance(const std::string& file, const YAML::Node& nod
     if (value < 0) acceptance.fail(key, "must be an integer >= 0 (got " + std::to_string(value) + ")");
     target = value;
   };
+  if (acceptance.has("torque_residual_rms_max_Nm")) {
+    out.torque_residual_rms_max_Nm = parse_per_joint(acceptance, "torque_residual_rms_max_Nm", 1.0, 0.0, "N m");
+  }
+  if (acceptance.has("torque_residual_peak_max_Nm")) {
+    out.torque_residual_peak_max_Nm = parse_per_joint(acceptance, "torque_residual_peak_max_Nm", 1.0, 0.0, "N m");
+  }
+  if (acceptance.has("torque_residual_fraction_max")) {
+    out.torque_residual_fraction_max = parse_per_joint(acceptance, "torque_residual_fraction_max", 1.0, 0.0, "");
+  }
+  if (acceptance.has("motor_duty_max")) out.motor_duty_max = parse_per_joint(acceptance, "motor_duty_max", 1.0, 0.0, "");
+  for (const auto& [key, target] : {std::pair<std::string_view, double*>{"stance_force_min_N", &out.stance_force_min_N},
+                                    std::pair<std::string_view, double*>{"stance_force_max_N", &out.stance_force_max_N}}) {
+    if (const auto value = acceptance.optional_number(key)) {
+      if (!(*value >= 0.0)) acceptance.fail(key, "must be >= 0 N");
+      *target = *value;
+    }
+  }
+  if (out.stance_force_min_N > out.stance_force_max_N) {
+    acceptance.fail("stance_force_min_N", "must not exceed stance_force_max_N");
+  }
   count("overruns_max", out.overruns_max);
   count("telemetry_loss_max", out.telemetry_loss_max);
   if (const auto latency_us = acceptance.optional_number("wakeup_latency_p999_max_us")) {

@@ -93,6 +93,20 @@ struct AcceptanceLimits {
                                                                  kDefaultFollowingErrorMaxRad,
                                                                  kDefaultFollowingErrorMaxRad};
   std::optional<std::array<double, plant::kJointCount>> current_max_A;
+  // The model check (bench/run/model_check.h): reported minus predicted drive torque over the swing,
+  // its RMS and peak in N m, and its RMS as a fraction of the joint's peak reported torque. Defaults from
+  // the emulated bench (acceptance gait: RMS 0.33 / 0.16 / 0.02 N m, 3 / 1.5 / 11 % of the peaks; a 30 %
+  // heavier shank doubles the knee's). ankle_ie's torques (0.2 N m peak) are a few units of 6077h, so
+  // its fraction is loose.
+  std::array<double, plant::kJointCount> torque_residual_rms_max_Nm{0.5, 0.5, 0.1};
+  std::array<double, plant::kJointCount> torque_residual_peak_max_Nm{5.0, 2.5, 0.3};
+  std::array<double, plant::kJointCount> torque_residual_fraction_max{0.05, 0.1, 0.5};
+  // RMS motor current over the run / the motor's nominal current: 1 = the motor's continuous rating.
+  std::array<double, plant::kJointCount> motor_duty_max{1.0, 1.0, 1.0};
+  // Peak vertical ground force in the gait (when the contact is known): at least min (the leg carried
+  // its load), at most max (no impact beyond what the socket is tested for).
+  double stance_force_min_N = 20.0;
+  double stance_force_max_N = 400.0;
   long long overruns_max = 0;
   double wakeup_latency_p999_max_s = 500e-6;
   long long telemetry_loss_max = 0;

@@ -40,6 +40,34 @@ AcceptanceVerdict evaluate_acceptance(const config::AcceptanceLimits& limits, co
                         s.max_current_A[j] <= (*limits.current_max_A)[j]});
     }
   }
+  for (int j = 0; j < kJointCount; ++j) {
+    const double limit = limits.motor_duty_max[j];
+    checks.push_back({std::string("motor_duty_") + kJointNames[j], s.motor_duty[j], limit, "fraction", s.motor_duty[j] <= limit});
+  }
+  if (s.peak_stance_force_N) {
+    const double f = *s.peak_stance_force_N;
+    // One check for the band: the limit shown is the bound that was crossed (or the upper one).
+    const bool low = f < limits.stance_force_min_N;
+    checks.push_back({"stance_force_peak", f, low ? limits.stance_force_min_N : limits.stance_force_max_N, "N",
+                      !low && f <= limits.stance_force_max_N});
+  }
+  if (s.model_checked) {
+    for (int j = 0; j < kJointCount; ++j) {
+      const double limit = limits.torque_residual_rms_max_Nm[j];
+      checks.push_back({std::string("torque_residual_rms_") + kJointNames[j], s.torque_residual_rms_Nm[j], limit, "N m",
+                        s.torque_residual_rms_Nm[j] <= limit});
+    }
+    for (int j = 0; j < kJointCount; ++j) {
+      const double limit = limits.torque_residual_peak_max_Nm[j];
+      checks.push_back({std::string("torque_residual_peak_") + kJointNames[j], s.torque_residual_peak_Nm[j], limit, "N m",
+                        s.torque_residual_peak_Nm[j] <= limit});
+    }
+    for (int j = 0; j < kJointCount; ++j) {
+      const double limit = limits.torque_residual_fraction_max[j];
+      checks.push_back({std::string("torque_residual_fraction_") + kJointNames[j], s.torque_residual_fraction[j], limit,
+                        "fraction", s.torque_residual_fraction[j] <= limit});
+    }
+  }
   checks.push_back({"faults", static_cast<double>(s.faults), 0.0, "count", s.faults == 0});
   checks.push_back({"overruns", static_cast<double>(s.overruns), static_cast<double>(limits.overruns_max), "count",
                     s.overruns <= static_cast<std::uint64_t>(limits.overruns_max)});

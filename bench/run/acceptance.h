@@ -8,12 +8,20 @@
 //   completed                     gait cycles run / planned (1 = all)
 //   following_error_<joint>       max |target - actual| over the gait phase, deg (limit from the scenario)
 //   current_<joint>               max |motor current|, A (only when the scenario sets current_max_A)
+//   torque_residual_rms_<joint>   RMS of (reported - model-predicted) drive torque over the gait, N m
+//   torque_residual_peak_<joint>  its largest |value|, N m
+//   torque_residual_fraction_<joint>  the RMS over the peak reported torque (model_check.h); both
+//                                 only when the model check ran (a recording with the gait in it)
+//   motor_duty_<joint>            RMS motor current over the run / nominal current (thermal load)
+//   stance_force_peak             peak vertical ground force in the gait, N, within [min, max]
+//                                 (only when the recording has the contact forces)
 //   faults                        EMCY errors and drive faults seen (limit 0)
 //   overruns                      loop cycles that overran (real time; lockstep: always 0)
 //   wakeup_latency_p999           us (real-time runs only)
 //   telemetry_loss                samples the DDS ring dropped
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +38,14 @@ struct RunStatistics {
   std::uint64_t overruns = 0;
   std::uint64_t telemetry_loss = 0;
   double wakeup_latency_p999_s = 0.0;
+  // From the recording after the run (recorded_statistics.h).
+  plant::JointVector motor_duty = plant::JointVector::Zero();
+  std::optional<double> peak_stance_force_N;
+  // The model check (model_check.h), from the recording after the run.
+  bool model_checked = false;
+  plant::JointVector torque_residual_rms_Nm = plant::JointVector::Zero();
+  plant::JointVector torque_residual_peak_Nm = plant::JointVector::Zero();
+  plant::JointVector torque_residual_fraction = plant::JointVector::Zero();
 
   void add_tracking(const plant::JointVector& target_rad, const plant::JointVector& actual_rad) noexcept;
   void add_currents(const plant::JointVector& current_A) noexcept;

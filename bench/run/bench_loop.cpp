@@ -104,6 +104,9 @@ BenchLoop::BenchLoop(const LoopParts& parts, const LoopSettings& settings)
   for (const master::Cia402Drive* drive : parts_.drives) {
     if (drive == nullptr) throw std::invalid_argument("BenchLoop: a drive is missing");
   }
+  // Eigen's vectors are not zeroed by {}: the histories start at 0 (inside every joint's range).
+  target_history_.fill(plant::JointVector::Zero());
+  reference_for_now_history_.fill(plant::JointVector::Zero());
   limits_.following_error_stop_rad = plant::JointVector::Constant(bench_.limits.following_error_stop_rad);
   limits_.missing_tpdo_cycles = bench_.limits.missing_tpdo_cycles;
   limits_.overruns_in_a_row = bench_.limits.overruns_in_a_row;
@@ -189,9 +192,14 @@ void BenchLoop::observe(CycleObservation& o) {
   tracking_history_[0] = tracking_history_[1];
   tracking_history_[1] = tracking_history_[2];
   tracking_history_[2] = false;
+  std::copy_backward(reference_for_now_history_.begin(), reference_for_now_history_.end() - 1,
+                     reference_for_now_history_.end());
+  std::copy_backward(tracking_for_now_history_.begin(), tracking_for_now_history_.end() - 1,
+                     tracking_for_now_history_.end());
+  reference_for_now_history_[0] = target_history_[0];
+  tracking_for_now_history_[0] = tracking_history_[0];
   o.cycle = cycle_index_;
   o.actual_rad = measured();
-  o.target_rad = target_history_[0];
   o.tracking = tracking_history_[0];
   const std::uint64_t syncs = parts_.master.syncs_sent();
   for (int j = 0; j < kJointCount; ++j) {
@@ -203,7 +211,16 @@ void BenchLoop::observe(CycleObservation& o) {
     d.cycles_since_tpdo = nodes_started_ && status.tpdo1_received > 0
                               ? static_cast<int>(std::min<std::uint64_t>(syncs - status.sync_of_last_tpdo1, 1'000'000))
                               : 0;
+    const auto age = static_cast<std::size_t>(d.cycles_since_tpdo);
+    if (age < kMeasurementAgeLimit) {
+      matched_target_[j] = reference_for_now_history_[age][j];
+      o.tracking = o.tracking && tracking_for_now_history_[age];
+    } else {
+      matched_target_[j] = target_history_[0][j];
+      o.tracking = false;  // no reference that old: the supervisor stops the run for the missing TPDOs
+    }
   }
+  o.target_rad = matched_target_;
   emcy_this_cycle_ = {};
   drive_fault_event_ = {};
   forward_master_events(o);
@@ -236,7 +253,10 @@ void BenchLoop::hold_measured() {
 }
 
 void BenchLoop::send_scenario_clock(const plant::WarpSample& warp) {
-  warp_now_ = warp;
+  // The clock sent now is the hip's for the next SYNC (one period ahead); the one sent a cycle ago is
+  // the scenario time of now, which the recording holds.
+  warp_now_ = warp_sent_;
+  warp_sent_ = warp;
   const auto node = canopen::NodeId::from(static_cast<unsigned>(bench_.hip_node));
   if (!node) return;  // no hip robot on this bench
   const can::CanFrame frame =
@@ -408,15 +428,21 @@ void BenchLoop::record_cycle(const loop::CycleTiming& timing, double compute_us)
   row.scenario_time_s = warp_now_.tau_s;
   for (int j = 0; j < kJointCount; ++j) {
     const master::Cia402Drive& drive = *parts_.drives[j];
-    row.target_rad[j] = target_history_[0][j];
+    row.target_rad[j] = matched_target_[j];
     row.actual_rad[j] = drive.position_rad();
+    row.velocity_radps[j] = drive.velocity_radps();
     row.feedforward_Nm[j] = feedforward_now_.joint_torque_Nm[j];
     row.torque_Nm[j] = drive.torque_Nm();
     row.current_A[j] = drive.current_A();
     row.statusword[j] = drive.statusword();
   }
-  row.heel_force_y_N = have_contact_ ? latest_contact_.heel_force_N[1] : 0.0;
-  row.toe_force_y_N = have_contact_ ? latest_contact_.toe_force_N[1] : 0.0;
+  row.contact_known = have_contact_;
+  if (have_contact_) {
+    for (int i = 0; i < 3; ++i) {
+      row.heel_force_N[i] = latest_contact_.heel_force_N[i];
+      row.toe_force_N[i] = latest_contact_.toe_force_N[i];
+    }
+  }
   row.wakeup_latency_us = static_cast<double>(timing.latency_ns) * 1e-3;
   row.compute_us = compute_us;
   parts_.recorder.record(row);
@@ -446,7 +472,7 @@ void BenchLoop::push_telemetry(std::int64_t run_time_ns) {
   for (int j = 0; j < kJointCount; ++j) {
     const master::Cia402Drive& drive = *parts_.drives[j];
     telemetry::JointValues& v = joints.joints[j];
-    v.target_position_rad = target_history_[0][j];
+    v.target_position_rad = matched_target_[j];
     v.actual_position_rad = drive.position_rad();
     v.actual_velocity_radps = drive.velocity_radps();
     v.commanded_torque_Nm = feedforward_now_.joint_torque_Nm[j];

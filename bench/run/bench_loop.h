@@ -158,8 +158,16 @@ class BenchLoop {
   // The references computed for the next two cycles (the drives reach a target two periods later).
   std::array<plant::JointVector, 3> target_history_{};
   std::array<bool, 3> tracking_history_{};
+  // The references "for now" of the last cycles, newest first: a TPDO that came a cycle late carries
+  // the angle of the SYNC before, and is compared with that SYNC's reference, not with today's (a late
+  // measurement is not a following error). matched_target_ is the one each joint's measurement meets.
+  static constexpr std::size_t kMeasurementAgeLimit = 8;
+  std::array<plant::JointVector, kMeasurementAgeLimit> reference_for_now_history_{};
+  std::array<bool, kMeasurementAgeLimit> tracking_for_now_history_{};
+  plant::JointVector matched_target_ = plant::JointVector::Zero();
   plant::JointTrajectorySample reference_{};
-  plant::WarpSample warp_now_{};
+  plant::WarpSample warp_now_{};   // the hip robot's scenario time at this cycle
+  plant::WarpSample warp_sent_{};  // the clock sent this cycle (for the next)
   Feedforward feedforward_now_{};
   std::array<std::uint16_t, plant::kJointCount> emcy_this_cycle_{};
   std::array<bool, plant::kJointCount> drive_fault_event_{};

@@ -22,7 +22,8 @@ std::filesystem::path fresh_socket_path() {
 
 plant::JointVector embedded_home_angles(const config::Scenario& scenario) { return scenario.joints.sample(0.0).q; }
 
-EmbeddedBench::EmbeddedBench(const config::Scenario& scenario, const config::BenchConfig& bench, bool lockstep,
+EmbeddedBench::EmbeddedBench(const config::Scenario& scenario, const plant::LegParameters& emulated_leg,
+                             const config::BenchConfig& bench, bool lockstep,
                              const std::vector<emulator::FaultSpec>& faults, ContactFeed* contact)
     : socket_path_(fresh_socket_path()), hip_source_(scenario.hip_motion()) {
   can::VirtualHubOptions hub;
@@ -63,7 +64,7 @@ EmbeddedBench::EmbeddedBench(const config::Scenario& scenario, const config::Ben
       contact->try_push(sample);  // full: the daemon is behind; telemetry of contact is best effort
     };
   }
-  emulator_ = std::make_unique<emulator::DriveEmulator>(scenario.parameters, bench.drives, *hip_, std::move(options));
+  emulator_ = std::make_unique<emulator::DriveEmulator>(emulated_leg, bench.drives, *hip_, std::move(options));
   emulator::RunnerOptions runner;
   runner.on_event = [](const emulator::EmulatorEvent& event) { spdlog::debug("emulator: axis {} event", event.axis); };
   runner.on_message = [](std::string_view text) { spdlog::info("emulator: {}", text); };

@@ -34,8 +34,11 @@ class EmbeddedBench {
  public:
   // Starts the hub (at a fresh socket under the temp directory) and the emulator's thread. Throws
   // std::invalid_argument / can::BusError from the parts (a bad fault spec names itself).
-  EmbeddedBench(const config::Scenario& scenario, const config::BenchConfig& bench, bool lockstep,
-                const std::vector<emulator::FaultSpec>& faults, ContactFeed* contact);
+  // `emulated_leg` is the leg the emulator simulates: the scenario's parameters, or a leg made to differ
+  // from the daemon's model (`--plant`) to rehearse a failing model check.
+  EmbeddedBench(const config::Scenario& scenario, const plant::LegParameters& emulated_leg,
+                const config::BenchConfig& bench, bool lockstep, const std::vector<emulator::FaultSpec>& faults,
+                ContactFeed* contact);
   ~EmbeddedBench();  // stops the emulator, then the hub
   EmbeddedBench(const EmbeddedBench&) = delete;
   EmbeddedBench& operator=(const EmbeddedBench&) = delete;

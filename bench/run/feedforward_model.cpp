@@ -14,7 +14,13 @@ FeedforwardModel::FeedforwardModel(const plant::LegParameters& leg, const plant:
 
 const Feedforward& FeedforwardModel::compute(const plant::JointTrajectorySample& reference,
                                              const plant::HipState& hip) noexcept {
-  latest_.joint_torque_Nm = plant::newton_euler_torques(model_, reference.q, reference.qd, reference.qdd, hip);
+  return compute(reference, hip, plant::JointVector::Zero());
+}
+
+const Feedforward& FeedforwardModel::compute(const plant::JointTrajectorySample& reference, const plant::HipState& hip,
+                                             const plant::JointVector& external_joint_torque_Nm) noexcept {
+  latest_.joint_torque_Nm =
+      plant::newton_euler_torques(model_, reference.q, reference.qd, reference.qdd, hip) - external_joint_torque_Nm;
   for (int j = 0; j < plant::kJointCount; ++j) {
     latest_.drive_torque_Nm[j] = plant::total_ratio(drives_[j]) *
                                  plant::motor_torque_Nm(drives_[j], latest_.joint_torque_Nm[j], reference.qd[j]);

@@ -31,6 +31,10 @@ class FeedforwardModel {
   FeedforwardModel(const plant::LegParameters& leg, const plant::DriveSet& drives);
 
   const Feedforward& compute(const plant::JointTrajectorySample& reference, const plant::HipState& hip) noexcept;
+  // With known external joint torques (the ground's, plant::contact_joint_torques): the drives supply
+  // only the rest of the inverse dynamics (the model check, which knows the contact forces).
+  const Feedforward& compute(const plant::JointTrajectorySample& reference, const plant::HipState& hip,
+                             const plant::JointVector& external_joint_torque_Nm) noexcept;
   const Feedforward& latest() const { return latest_; }
   const plant::LegModel& model() const { return model_; }
 

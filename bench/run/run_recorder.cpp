@@ -30,10 +30,12 @@ std::ofstream open_or_throw(const std::filesystem::path& path) {
 
 std::string samples_csv_header() {
   std::string header = "cycle,run_time_s,phase,scenario_time_s";
-  for (const char* column : {"target_rad", "actual_rad", "feedforward_Nm", "torque_Nm", "current_A", "statusword"}) {
+  for (const char* column :
+       {"target_rad", "actual_rad", "velocity_radps", "feedforward_Nm", "torque_Nm", "current_A", "statusword"}) {
     for (const char* joint : plant::kJointNames) header += std::string(",") + joint + "_" + column;
   }
-  header += ",heel_force_y_N,toe_force_y_N,wakeup_latency_us,compute_us";
+  header += ",contact_known,heel_force_x_N,heel_force_y_N,heel_force_z_N,toe_force_x_N,toe_force_y_N,toe_force_z_N";
+  header += ",wakeup_latency_us,compute_us";
   return header;
 }
 
@@ -81,12 +83,16 @@ void RunRecorder::write_row(const CycleRecord& r) {
   };
   columns(r.target_rad);
   columns(r.actual_rad);
+  columns(r.velocity_radps);
   columns(r.feedforward_Nm);
   columns(r.torque_Nm);
   columns(r.current_A);
   for (std::uint16_t s : r.statusword) n += std::snprintf(buffer + n, sizeof buffer - n, ",%u", static_cast<unsigned>(s));
-  std::snprintf(buffer + n, sizeof buffer - n, ",%.6g,%.6g,%.3f,%.3f\n", r.heel_force_y_N, r.toe_force_y_N,
-                r.wakeup_latency_us, r.compute_us);
+  n += std::snprintf(buffer + n, sizeof buffer - n, ",%d", r.contact_known ? 1 : 0);
+  for (const auto* force : {&r.heel_force_N, &r.toe_force_N}) {
+    for (double f : *force) n += std::snprintf(buffer + n, sizeof buffer - n, ",%.6g", f);
+  }
+  std::snprintf(buffer + n, sizeof buffer - n, ",%.3f,%.3f\n", r.wakeup_latency_us, r.compute_us);
   samples_ << buffer;
 }
 

@@ -33,12 +33,16 @@ struct CycleRecord {
   double scenario_time_s = 0.0;
   std::array<double, plant::kJointCount> target_rad{};
   std::array<double, plant::kJointCount> actual_rad{};
+  std::array<double, plant::kJointCount> velocity_radps{};  // actual (606Ch)
   std::array<double, plant::kJointCount> feedforward_Nm{};  // commanded (joint side)
   std::array<double, plant::kJointCount> torque_Nm{};       // actual (6077h)
   std::array<double, plant::kJointCount> current_A{};
   std::array<std::uint16_t, plant::kJointCount> statusword{};
-  double heel_force_y_N = 0.0;  // when the plant is known (emulated runs), else 0
-  double toe_force_y_N = 0.0;
+  // Ground forces on the sole (world frame: x anterior, y up, z lateral) when the plant is known
+  // (emulated runs, or a force plate), else 0; contact_known says which.
+  std::array<double, 3> heel_force_N{};
+  std::array<double, 3> toe_force_N{};
+  bool contact_known = false;
   double wakeup_latency_us = 0.0;
   double compute_us = 0.0;
 };

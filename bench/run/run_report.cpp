@@ -40,7 +40,7 @@ std::string summary_text(const RunSummary& s) {
   text += "\nChecks\n";
   for (const AcceptanceCheck& c : s.verdict.checks) {
     char line[256];
-    std::snprintf(line, sizeof line, "  %-28s %12.6g %-8s limit %-10.6g %s\n", c.name.c_str(), c.measured,
+    std::snprintf(line, sizeof line, "  %-34s %12.6g %-8s limit %-10.6g %s\n", c.name.c_str(), c.measured,
                   c.unit.c_str(), c.limit, c.passed ? "ok" : "FAILED");
     text += line;
   }

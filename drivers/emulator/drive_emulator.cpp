@@ -35,11 +35,16 @@ EmulatedDriveConfig drive_config(const plant::DriveParameters& drive, const Axis
   return config;
 }
 
+EmulatorOptions with_holding_brakes(EmulatorOptions options) {
+  options.physics.holding_brakes = options.holding_brakes;
+  return options;
+}
+
 }  // namespace
 
 DriveEmulator::DriveEmulator(const plant::LegParameters& leg, const plant::DriveSet& drives,
                              const plant::HipMotionSource& hip, EmulatorOptions options)
-    : options_(std::move(options)),
+    : options_(with_holding_brakes(std::move(options))),
       leg_(leg),
       axis_configs_(with_demand_feedforward(make_axis_configs(drives, leg, options_.bandwidths),
                                             options_.demand_velocity_feedforward)),

@@ -54,6 +54,9 @@ struct EmulatorOptions {
   bool lockstep = false;
   // Physics: timing.period is the default of 60C2h; hip mode, ground and solver in simulation.
   DriveSetOptions physics;
+  // The drives' holding brakes close while their power stage is off (DriveSetOptions::holding_brakes;
+  // this setting wins over physics.holding_brakes).
+  bool holding_brakes = true;
   plant::JointVector start_q = plant::JointVector::Zero();  // the leg's pose at start, rad
   LoopBandwidths bandwidths;
   // The csp velocity feed-forward from the demand's slope (CascadeConfig::demand_velocity_feedforward):

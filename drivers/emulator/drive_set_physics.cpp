@@ -46,7 +46,8 @@ DriveSetPhysics::DriveSetPhysics(const plant::LegParameters& leg, const AxisConf
       model_(model_with_armature(leg, axes)),
       simulation_(model_, plant_options(options.simulation, ticks_), hip),
       axes_{DriveAxis(axes[0], options.timing), DriveAxis(axes[1], options.timing),
-            DriveAxis(axes[2], options.timing)} {
+            DriveAxis(axes[2], options.timing)},
+      holding_brakes_(options.holding_brakes) {
   joint_inertia_kgm2_ = joint_inertias_kgm2(leg, plant::JointVector::Zero());
   for (int i = 0; i < kAxisCount; ++i) joint_inertia_kgm2_[i] += axes[i].gear.rotor_inertia_kgm2;
   reset(plant::JointVector::Zero(), plant::JointVector::Zero());
@@ -65,24 +66,40 @@ void DriveSetPhysics::reset(const plant::JointVector& q, const plant::JointVecto
   }
   torques_.setZero();
   for (auto& brake : brakes_) brake.reset();
+  for (auto& brake : holding_) brake.reset();
 }
 
-void DriveSetPhysics::apply_brake(int index) {
+JointBrake DriveSetPhysics::brake_here(int index) const {
   constexpr double kClampRadps = 300.0;  // the clamp's natural frequency (JointBrake)
   const double inertia = joint_inertia_kgm2_[index];
-  brakes_[index] = JointBrake{simulation_.state().q[index], inertia * kClampRadps * kClampRadps,
-                              2.0 * inertia * kClampRadps};
+  return JointBrake{simulation_.state().q[index], inertia * kClampRadps * kClampRadps, 2.0 * inertia * kClampRadps};
+}
+
+void DriveSetPhysics::apply_brake(int index) { brakes_[index] = brake_here(index); }
+
+void DriveSetPhysics::update_holding_brakes(const AxisCommands& commands) {
+  if (!holding_brakes_) return;
+  for (int i = 0; i < kAxisCount; ++i) {
+    if (commands[i].enabled) {
+      holding_[i].reset();
+    } else if (!holding_[i]) {
+      holding_[i] = brake_here(i);
+    }
+  }
 }
 
 const AxisFeedbacks& DriveSetPhysics::step(const AxisCommands& commands) {
   for (int i = 0; i < kAxisCount; ++i) axes_[i].begin_period(commands[i]);
+  update_holding_brakes(commands);
   for (int s = 0; s < ticks_.plant_steps_per_period; ++s) {
     const plant::PlantState& state = simulation_.state();
     for (int i = 0; i < kAxisCount; ++i) {
       torques_[i] = axes_[i].advance(sample(state, i));
-      if (const auto& brake = brakes_[i]) {
-        torques_[i] -= brake->stiffness_Nm_per_rad * (state.q[i] - brake->hold_q_rad) +
-                       brake->damping_Nms_per_rad * state.qd[i];
+      for (const auto* brake : {&brakes_[i], &holding_[i]}) {
+        if (*brake) {
+          torques_[i] -= (*brake)->stiffness_Nm_per_rad * (state.q[i] - (*brake)->hold_q_rad) +
+                         (*brake)->damping_Nms_per_rad * state.qd[i];
+        }
       }
     }
     simulation_.step(torques_);

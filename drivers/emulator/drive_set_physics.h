@@ -52,6 +52,12 @@ struct DriveSetOptions {
   LoopTiming timing;
   // Hip mode, ground, solver...; dt_s is replaced by the plant step T / P (reported by simulation()).
   plant::SimulationOptions simulation;
+  // Holding brakes (EPOS4 holding brake control): an axis whose power stage is off is clamped where it
+  // stood when it went off (the JointBrake below), and freed when it is enabled. Without them an
+  // unpowered leg falls under gravity, so that a pose taken before the drives are enabled (homing on the
+  // current position) depends on how long the bring-up took. Off in the bare physics, on in the
+  // emulated drives (EmulatorOptions).
+  bool holding_brakes = false;
 };
 
 // The axes for the three drives of `drives` on the leg of `leg`: make_axis_config with each joint's own
@@ -91,6 +97,8 @@ class DriveSetPhysics {
   void apply_brake(int index);
   void release_brake(int index) { brakes_[index].reset(); }
   bool brake_applied(int index) const { return brakes_[index].has_value(); }
+  // The holding brake of an axis (DriveSetOptions::holding_brakes) is closed.
+  bool holding_brake_closed(int index) const { return holding_[index].has_value(); }
 
   const AxisFeedbacks& feedback() const { return feedback_; }
   const plant::PlantState& plant_state() const { return simulation_.state(); }
@@ -104,6 +112,8 @@ class DriveSetPhysics {
 
  private:
   static JointSample sample(const plant::PlantState& state, int joint);
+  JointBrake brake_here(int index) const;
+  void update_holding_brakes(const AxisCommands& commands);
 
   TickCounts ticks_;
   plant::LegModel model_;
@@ -112,6 +122,8 @@ class DriveSetPhysics {
   AxisFeedbacks feedback_{};
   plant::JointVector torques_ = plant::JointVector::Zero();
   std::array<std::optional<JointBrake>, kAxisCount> brakes_{};
+  bool holding_brakes_ = false;
+  std::array<std::optional<JointBrake>, kAxisCount> holding_{};
   plant::JointVector joint_inertia_kgm2_ = plant::JointVector::Zero();  // with armature, at q = 0
 };
 

@@ -134,6 +134,45 @@ TEST_F(RunCommand, AnAcceptanceRunPassesAndLeavesItsFolder) {
             report["cycles"].get<std::uint64_t>() + 1);
 }
 
+// The model check in the verdict: the nominal run above passes it; an emulated leg whose shank is 30 %
+// heavier than the daemon's model (--plant) still tracks within its limits, but its drives report
+// torques the model does not predict: exit 1, the knee's torque residual named as failed.
+TEST_F(RunCommand, AnEmulatedLegUnlikeItsModelFailsTheModelCheckWhileItTracks) {
+  const fs::path plant = out("heavier_shank.yaml");
+  std::ofstream(plant) << "parameters:\n  masses_kg: [2.262, 1.34, 1.34]   # shank 1.74 kg + 30 %\n";
+  const CliRun run = legbench("run scenarios/acceptance_gait.yaml --lockstep --cycles 1 --no-dds --quiet --plant " +
+                              shell_quote(plant.string()) + " --out " + shell_quote(out("h").string()));
+  ASSERT_EQ(run.exit_code, 1) << run.out << run.err;
+  const nlohmann::json report = report_of(run_folder(out("h")));
+  const nlohmann::json* residual = check(report, "torque_residual_rms_knee");
+  ASSERT_NE(residual, nullptr);
+  EXPECT_EQ((*residual)["passed"], false);
+  EXPECT_GT((*residual)["measured"].get<double>(), (*residual)["limit"].get<double>());
+  for (const char* tracking : {"following_error_knee", "following_error_ankle_pf", "following_error_ankle_ie", "completed"}) {
+    const nlohmann::json* c = check(report, tracking);
+    ASSERT_NE(c, nullptr) << tracking;
+    EXPECT_EQ((*c)["passed"], true) << tracking;
+  }
+}
+
+// Limits tighter than the run can meet: exit 1 (the run completed and failed a check), the check named.
+TEST_F(RunCommand, TightLimitsFailTheRunWithTheCheckNamed) {
+  const fs::path scenario = out("tight.yaml");
+  std::string text = read(fs::path(LEGBENCH_SOURCE_DIR) / "scenarios/acceptance_gait.yaml");
+  const std::size_t at = text.find("following_error_max_deg:");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "following_error_max_deg: {knee: 0.001, ankle_pf: 0.5, ankle_ie: 0.25}");
+  std::ofstream(scenario) << text;
+  const CliRun run = legbench("run " + shell_quote(scenario.string()) + " --lockstep --cycles 1 --no-dds --out " +
+                              shell_quote(out("t").string()));
+  ASSERT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_NE(run.out.find("following_error_knee"), std::string::npos);
+  const nlohmann::json report = report_of(run_folder(out("t")));
+  const nlohmann::json* knee = check(report, "following_error_knee");
+  ASSERT_NE(knee, nullptr);
+  EXPECT_EQ((*knee)["passed"], false);
+}
+
 TEST_F(RunCommand, TwoLockstepRunsRecordTheSameSamples) {
   for (const char* name : {"a", "b"}) {
     const CliRun run = legbench("run scenarios/acceptance_gait.yaml --lockstep --cycles 1 --no-dds --quiet --out " +

@@ -89,6 +89,41 @@ TEST(DriveSetPhysics, HoldsTheLegAgainstGravity) {
   EXPECT_GT(std::abs(gravity[0]), 3.0);  // a real load on the knee
 }
 
+// Given the leg at knee 30 deg, ankle_pf -10 deg and every power stage off, when 0.3 s pass, then
+// without holding brakes the leg falls under gravity (the knee swings by degrees), and with them
+// (DriveSetOptions::holding_brakes) each joint stays within 0.1 deg of where it was; an enabled axis
+// is free again: holding the pose in csp, its brake no longer closed.
+TEST(DriveSetPhysics, HoldingBrakesKeepAnUnpoweredLegWhereItStood) {
+  const JointVector q0(30 * kDeg, -10 * kDeg, 5 * kDeg);
+  const AxisCommands off{};
+  const auto moved_after = [&](bool brakes) {
+    DriveSetOptions options;
+    options.holding_brakes = brakes;
+    Bench bench(options);
+    bench.set->reset(q0, JointVector::Zero());
+    for (int k = 0; k < 150; ++k) bench.set->step(off);
+    return JointVector((bench.set->plant_state().q - q0).cwiseAbs());
+  };
+  const JointVector falling = moved_after(false);
+  const JointVector held = moved_after(true);
+  std::cout << "[ report ] 0.3 s unpowered: moved " << (falling / kDeg).transpose() << " deg without brakes, "
+            << (held / kDeg).transpose() << " deg with\n";
+  EXPECT_GT(falling[0], 2 * kDeg);
+  for (int i = 0; i < kAxisCount; ++i) EXPECT_LT(held[i], 0.1 * kDeg) << i;
+
+  DriveSetOptions options;
+  options.holding_brakes = true;
+  Bench bench(options);
+  DriveSetPhysics& set = *bench.set;
+  set.reset(q0, JointVector::Zero());
+  set.step(off);
+  EXPECT_TRUE(set.holding_brake_closed(0));
+  AxisCommands hold;
+  for (int i = 0; i < kAxisCount; ++i) hold[i] = csp(cia402::position_to_drive(bench.units(i), q0[i]).value);
+  set.step(hold);
+  for (int i = 0; i < kAxisCount; ++i) EXPECT_FALSE(set.holding_brake_closed(i)) << i;
+}
+
 struct JointSine {
   double offset_rad, amplitude_rad;
   double q(double t) const { return offset_rad + amplitude_rad * std::sin(2 * kPi * t); }

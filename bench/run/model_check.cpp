@@ -1,0 +1,183 @@
+#include "bench/run/model_check.h"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <limits>
+#include <string>
+
+#include "bench/run/feedforward_model.h"
+#include "plant/contact_torque.h"
+#include "plant/time_warp.h"
+#include "plant/warped_motion.h"
+
+namespace legbench::bench {
+
+namespace {
+
+using plant::kJointCount;
+using plant::kJointNames;
+
+// Rows on either side in the moving average (11 rows = 22 ms at the bench's 2 ms).
+constexpr std::size_t kSmoothingRows = 5;
+
+struct JointColumns {
+  std::array<const std::vector<double>*, kJointCount> angle{}, torque{};
+};
+
+JointColumns joint_columns(const SamplesTable& t) {
+  JointColumns c;
+  for (int j = 0; j < kJointCount; ++j) {
+    const std::string joint = kJointNames[j];
+    c.angle[j] = &t.column(joint + "_actual_rad");
+    c.torque[j] = &t.column(joint + "_torque_Nm");
+  }
+  return c;
+}
+
+// The joint's angle, speed and acceleration at the middle of the period before row k, from a least-
+// squares quadratic through the angles of the rows k - W .. k + W (Savitzky-Golay): with i the row
+// offset, q(i) = a + b i + c i^2, b = sum(i q_i) / sum(i^2) and c = sum((i^2 - m) q_i) / sum((i^2 - m)^2),
+// m = W (W + 1) / 3, evaluated at i = -1/2. From the angles, not the drive's velocity (606Ch): the
+// velocity's unit is coarse (about 0.06 rad/s at the knee), and its difference is mostly that step.
+void motion_at_mid_period(const std::vector<double>& angle, std::size_t k, double period_s,
+                          plant::JointTrajectorySample& motion, int joint) {
+  constexpr double w = static_cast<double>(kSmoothingRows);
+  constexpr double m = w * (w + 1.0) / 3.0;
+  double sum = 0.0, sum_i = 0.0, sum_ii = 0.0, sum_c = 0.0, sum_cc = 0.0;
+  for (std::size_t r = k - kSmoothingRows; r <= k + kSmoothingRows; ++r) {
+    const double i = static_cast<double>(r) - static_cast<double>(k);
+    const double q = angle[r];
+    sum += q;
+    sum_i += i * q;
+    sum_ii += i * i;
+    sum_c += (i * i - m) * q;
+    sum_cc += (i * i - m) * (i * i - m);
+  }
+  const double b = sum_i / sum_ii;
+  const double c = sum_c / sum_cc;
+  const double a = sum / (2.0 * w + 1.0) - c * m;
+  const double x = -0.5;
+  motion.q[joint] = a + b * x + c * x * x;
+  motion.qd[joint] = (b + 2.0 * c * x) / period_s;
+  motion.qdd[joint] = 2.0 * c / (period_s * period_s);
+}
+
+Eigen::Vector3d force_at(const std::array<const std::vector<double>*, 3>& columns, std::size_t row) {
+  return {(*columns[0])[row], (*columns[1])[row], (*columns[2])[row]};
+}
+
+}  // namespace
+
+plant::JointVector ModelCheckResult::rms_fraction() const {
+  plant::JointVector f = plant::JointVector::Zero();
+  for (int j = 0; j < kJointCount; ++j) {
+    if (peak_reported_Nm[j] > 0.0) f[j] = rms_residual_Nm[j] / peak_reported_Nm[j];
+  }
+  return f;
+}
+
+ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& leg, const plant::DriveSet& drives,
+                             const plant::HipMotionSource& hip, bool ground_contact) {
+  const JointColumns c = joint_columns(t);
+  const std::vector<double>& time = t.column("run_time_s");
+  const std::vector<double>& tau = t.column("scenario_time_s");
+  const std::vector<double>& contact_known = t.column("contact_known");
+  const std::array<const std::vector<double>*, 3> heel{&t.column("heel_force_x_N"), &t.column("heel_force_y_N"),
+                                                       &t.column("heel_force_z_N")};
+  const std::array<const std::vector<double>*, 3> toe{&t.column("toe_force_x_N"), &t.column("toe_force_y_N"),
+                                                      &t.column("toe_force_z_N")};
+  const std::vector<std::string>& phase = t.phases();
+  FeedforwardModel model(leg, drives);
+
+  ModelCheckResult result;
+  const std::size_t n = t.rows();
+  result.predicted_Nm.assign(n, plant::JointVector::Constant(std::numeric_limits<double>::quiet_NaN()));
+  plant::JointVector sum_squares = plant::JointVector::Zero();
+  const auto in_gait = [&](std::size_t k) {
+    for (std::size_t i = k - kSmoothingRows; i <= k + kSmoothingRows; ++i) {
+      if (phase[i] != "gait") return false;
+    }
+    return true;
+  };
+  for (std::size_t k = kSmoothingRows; k + kSmoothingRows < n; ++k) {
+    if (!in_gait(k)) continue;
+    const double period = time[k] - time[k - 1];
+    if (!(period > 0.0)) continue;
+    plant::JointTrajectorySample motion;
+    for (int j = 0; j < kJointCount; ++j) motion_at_mid_period(*c.angle[j], k, period, motion, j);
+    plant::WarpSample warp;
+    warp.tau_s = 0.5 * (tau[k] + tau[k - 1]);
+    warp.rate = (tau[k] - tau[k - 1]) / period;
+    warp.rate_per_s = ((tau[k + 1] - tau[k]) / (time[k + 1] - time[k]) - warp.rate) / (0.5 * (time[k + 1] - time[k - 1]));
+    const plant::HipState hip_state = plant::warped(hip, warp);
+    plant::JointVector contact = plant::JointVector::Zero();
+    if (contact_known[k] != 0.0 && contact_known[k - 1] != 0.0) {
+      const Eigen::Vector3d heel_N = 0.5 * (force_at(heel, k) + force_at(heel, k - 1));
+      const Eigen::Vector3d toe_N = 0.5 * (force_at(toe, k) + force_at(toe, k - 1));
+      contact = plant::contact_joint_torques(model.model(), motion.q, hip_state.pose(), heel_N, toe_N);
+    }
+    result.predicted_Nm[k] = model.compute(motion, hip_state, contact).drive_torque_Nm;
+  }
+  // Both sides through the same centred moving average: the reported torque carries the current loop's
+  // ripple on the encoder's quantization, the prediction the quantization of the velocity it
+  // differentiates; the model check is about the torque the leg needs, not that noise.
+  // Only the swing is compared (no force on heel or toe anywhere in the window): in stance the joint
+  // torques are mostly the ground's, which a recording knows only as 2 ms samples of a stiff contact
+  // (an impact's force changes several-fold within a period), so there the comparison would measure
+  // the sampling, not the leg. In swing the leg's own dynamics (masses, inertias, friction, the drive
+  // train) are the whole torque: that is what the check is for. The prediction for stance rows is still
+  // made (with the recorded contact forces), for the report's plot.
+  const auto in_swing = [&](std::size_t i) {
+    return contact_known[i] != 0.0 && (*heel[1])[i] <= 0.0 && (*toe[1])[i] <= 0.0;
+  };
+  const auto smoothed = [&](std::size_t k, auto value) {
+    double sum = 0.0;
+    for (std::size_t i = k - kSmoothingRows; i <= k + kSmoothingRows; ++i) sum += value(i);
+    return sum / static_cast<double>(2 * kSmoothingRows + 1);
+  };
+  for (std::size_t k = kSmoothingRows; k + kSmoothingRows < n; ++k) {
+    bool comparable = true;
+    for (std::size_t i = k - kSmoothingRows; i <= k + kSmoothingRows && comparable; ++i) {
+      comparable = !std::isnan(result.predicted_Nm[i][0]) && (!ground_contact || in_swing(i));
+    }
+    if (!comparable) continue;
+    for (int j = 0; j < kJointCount; ++j) {
+      const double reported = smoothed(k, [&](std::size_t i) { return (*c.torque[j])[i]; });
+      const double predicted = smoothed(k, [&](std::size_t i) { return result.predicted_Nm[i][j]; });
+      const double residual = reported - predicted;
+      sum_squares[j] += residual * residual;
+      result.peak_residual_Nm[j] = std::max(result.peak_residual_Nm[j], std::abs(residual));
+      result.peak_reported_Nm[j] = std::max(result.peak_reported_Nm[j], std::abs(reported));
+    }
+    ++result.samples;
+  }
+  if (result.samples > 0) result.rms_residual_Nm = (sum_squares / static_cast<double>(result.samples)).cwiseSqrt();
+  return result;
+}
+
+void write_model_check_csv(const std::filesystem::path& path, const SamplesTable& t, const ModelCheckResult& result) {
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  if (out == nullptr) throw std::runtime_error(path.string() + ": cannot write the model check");
+  std::fprintf(out, "run_time_s");
+  for (const char* joint : kJointNames) std::fprintf(out, ",%s_reported_Nm,%s_predicted_Nm", joint, joint);
+  std::fprintf(out, "\n");
+  const JointColumns c = joint_columns(t);
+  const std::vector<double>& time = t.column("run_time_s");
+  for (std::size_t k = 0; k < t.rows(); ++k) {
+    std::fprintf(out, "%.6f", time[k]);
+    for (int j = 0; j < kJointCount; ++j) {
+      const double predicted = result.predicted_Nm[k][j];
+      if (std::isnan(predicted)) {
+        std::fprintf(out, ",%.6g,", (*c.torque[j])[k]);
+      } else {
+        std::fprintf(out, ",%.6g,%.6g", (*c.torque[j])[k], predicted);
+      }
+    }
+    std::fprintf(out, "\n");
+  }
+  if (std::fclose(out) != 0) throw std::runtime_error(path.string() + ": cannot write the model check");
+}
+
+}  // namespace legbench::bench

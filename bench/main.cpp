@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   register_bus_command(app, context);
   register_emulate_command(app, context);
   register_run_command(app, context);
+  register_bench_command(app, context);
 
   try {
     app.parse(argc, argv);

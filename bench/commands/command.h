@@ -25,5 +25,7 @@ void register_bus_command(CLI::App& app, CommandContext& context);
 void register_emulate_command(CLI::App& app, CommandContext& context);
 // `legbench run` (run_command.cpp): the bench daemon.
 void register_run_command(CLI::App& app, CommandContext& context);
+// `legbench bench latency|lockstep` (bench_command.cpp): benchmarks of the bench, as tables.
+void register_bench_command(CLI::App& app, CommandContext& context);
 
 }  // namespace legbench::commands

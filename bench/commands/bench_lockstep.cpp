@@ -1,0 +1,221 @@
+#include "bench/commands/bench_lockstep.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/commands/child_process.h"
+#include "bench/commands/command.h"
+#include "bench/commands/machine_info.h"
+#include "bench/commands/progress_line.h"
+#include "bench/commands/stop_signals.h"
+#include "bench/commands/temporary_directory.h"
+#include "bench/commands/text_table.h"
+#include "bench/config/config_error.h"
+#include "bench/loop/cycle_stats.h"
+#include "bench/loop/latency_histogram.h"
+
+namespace legbench::commands {
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+constexpr auto kProgressTick = 500ms;
+// The run report's names: summary.json is the newer one (it is replacing report.json); when a
+// folder has both, summary.json is taken.
+constexpr const char* kReportNames[] = {"summary.json", "report.json"};
+constexpr std::size_t kStderrTailLines = 20;
+constexpr const char* kSamplesFile = "samples.csv";
+constexpr const char* kComputeColumn = "compute_us";
+constexpr double kNanosecondsPerMicrosecond = 1000.0;
+
+std::string read_text(const fs::path& path) {
+  std::ifstream file(path);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// The last `lines` lines of a child's stderr, to show when it failed.
+std::string last_lines(const std::string& text, std::size_t lines) {
+  std::size_t start = text.size();
+  if (start > 0 && text[start - 1] == '\n') --start;  // the last line's own newline
+  for (std::size_t found = 0; start > 0; --start) {
+    if (text[start - 1] == '\n' && ++found == lines) break;
+  }
+  return text.substr(start);
+}
+
+// The run folder is OUT/<run id>/, named by the daemon: found by looking, not by guessing the name.
+fs::path find_run_report(const fs::path& out) {
+  for (const char* name : kReportNames) {
+    std::error_code error;
+    for (auto it = fs::recursive_directory_iterator(out, error); !error && it != fs::recursive_directory_iterator();
+         it.increment(error)) {
+      if (it->is_regular_file() && it->path().filename() == name) return it->path();
+    }
+  }
+  return {};
+}
+
+double number_at(const nlohmann::json& report, const std::string& pointer, const fs::path& file) {
+  const nlohmann::json::json_pointer where(pointer);
+  if (!report.contains(where) || !report.at(where).is_number()) {
+    throw std::runtime_error(file.string() + ": no number at " + pointer);
+  }
+  return report.at(where).get<double>();
+}
+
+// Where the compute-time figures of the table come from.
+struct ComputeTime {
+  loop::LatencySummary figures;
+  std::string source;
+};
+
+// The cell of a CSV line (no quoting: the recorder writes none) in column `index`; "" past the end.
+std::string csv_cell(const std::string& line, std::size_t index) {
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < index; ++i) {
+    start = line.find(',', start);
+    if (start == std::string::npos) return {};
+    ++start;
+  }
+  return line.substr(start, line.find(',', start) - start);
+}
+
+// The compute_us column of the run's samples.csv (one row per cycle: from the cycle's start to the
+// end of its SYNC exchange, which in lockstep includes the emulated drives' answer), through the
+// loop's own histogram; nullopt when the file or the column is missing.
+std::optional<loop::LatencySummary> compute_time_from_samples(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  if (!std::getline(in, line)) return std::nullopt;
+  std::optional<std::size_t> column;
+  std::size_t index = 0;
+  std::istringstream header(line);
+  for (std::string name; std::getline(header, name, ','); ++index) {
+    if (name == kComputeColumn) column = index;
+  }
+  if (!column) return std::nullopt;
+  const auto histogram = std::make_unique<loop::LatencySnapshot>();  // 28 KiB: not on the stack
+  while (std::getline(in, line)) {
+    const std::string cell = csv_cell(line, *column);
+    char* end = nullptr;
+    const double compute_us = std::strtod(cell.c_str(), &end);
+    if (end != cell.c_str()) histogram->record(std::llround(compute_us * kNanosecondsPerMicrosecond));
+  }
+  if (histogram->count() == 0) return std::nullopt;
+  return loop::summarize(*histogram);
+}
+
+// The report's loop.compute_time; but the lockstep clock measures no compute time (virtual time
+// does not pass while the loop computes) and the report then holds zeros, so the recording's
+// per-cycle wall-clock column is taken instead.
+ComputeTime compute_time_of(const nlohmann::json& report, const fs::path& report_path) {
+  const std::string compute = "/loop/compute_time/";
+  ComputeTime time;
+  time.figures.p50_us = number_at(report, compute + "p50_us", report_path);
+  time.figures.p99_us = number_at(report, compute + "p99_us", report_path);
+  time.figures.p999_us = number_at(report, compute + "p999_us", report_path);
+  time.figures.max_us = number_at(report, compute + "max_us", report_path);
+  time.source = report_path.filename().string() + " loop.compute_time";
+  if (time.figures.max_us > 0) return time;
+  if (const auto from_samples = compute_time_from_samples(report_path.parent_path() / kSamplesFile)) {
+    time.figures = *from_samples;
+    time.source = std::string(kSamplesFile) + " " + kComputeColumn +
+                  " (the report has none in lockstep): from the cycle's start to the end of its SYNC exchange, "
+                  "the emulated drives' answer included";
+  }
+  return time;
+}
+
+}  // namespace
+
+int run_lockstep_bench(const LockstepBenchOptions& options) {
+  StopSignals signals;
+  std::error_code error;
+  if (!fs::is_regular_file(options.scenario, error)) {
+    throw config::ConfigError(options.scenario + ": no such scenario file (" + fs::current_path(error).string() +
+                              " is the current directory; run from the repository root or name the scenario)");
+  }
+  const MachineInfo machine = read_machine_info();
+  const TemporaryDirectory out("legbench-bench-lockstep-");
+  // This very binary, whatever the PATH or the directory it was started from.
+  const fs::path self = fs::read_symlink("/proc/self/exe");
+  std::vector<std::string> argv = {self.string(), "run", options.scenario, "--lockstep", "--no-dds",
+                                   "--quiet",     "--out", out.path().string()};
+  if (options.cycles > 0) argv.insert(argv.end(), {"--cycles", std::to_string(options.cycles)});
+  const fs::path daemon_stdout = out.path() / "daemon-stdout.txt";
+  const fs::path daemon_stderr = out.path() / "daemon-stderr.txt";
+
+  ChildExit exit;
+  {
+    ProgressLine progress(false);
+    ChildProcess daemon(argv, daemon_stdout, daemon_stderr);
+    exit = daemon.wait(signals, std::chrono::duration_cast<std::chrono::milliseconds>(kProgressTick), [&](double elapsed_s) {
+      char status[128];
+      std::snprintf(status, sizeof status, "legbench run --lockstep  %6.1f s", elapsed_s);
+      progress.update(status);
+    });
+  }
+  const std::string command_line = "legbench run " + options.scenario + " --lockstep --no-dds --quiet" +
+                                   (options.cycles > 0 ? " --cycles " + std::to_string(options.cycles) : "");
+  if (exit.stop_signal != 0) {
+    std::fprintf(stderr, "legbench bench lockstep: stopped by %s; the daemon was stopped too\n",
+                 signal_name(exit.stop_signal).c_str());
+    return kExitSafeStop;
+  }
+  if (exit.exit_code == kExitBadInput) {
+    std::fprintf(stderr, "legbench bench lockstep: `%s` refused its input:\n%s", command_line.c_str(),
+                 last_lines(read_text(daemon_stderr), kStderrTailLines).c_str());
+    return kExitBadInput;
+  }
+  const fs::path report_path = find_run_report(out.path());
+  if (report_path.empty()) {
+    const std::string ending =
+        exit.end_signal != 0 ? "killed by " + signal_name(exit.end_signal) : "exit " + std::to_string(exit.exit_code);
+    std::fprintf(stderr, "legbench bench lockstep: `%s` ended (%s) without a report.json or summary.json; its stderr:\n%s",
+                 command_line.c_str(), ending.c_str(), last_lines(read_text(daemon_stderr), kStderrTailLines).c_str());
+    return kExitSafeStop;
+  }
+
+  const nlohmann::json report = nlohmann::json::parse(read_text(report_path));
+  const double bus_time_s = number_at(report, "/run_time_s", report_path);
+  const double wall_s = number_at(report, "/wall_s", report_path);
+  const double cycles = number_at(report, "/cycles", report_path);
+  const ComputeTime compute = compute_time_of(report, report_path);
+  TextTable table({"scenario", "bus time (s)", "wall time (s)", "speed (x real time)", "cycles", "compute p50 (us)",
+                   "p99 (us)", "p99.9 (us)", "max (us)"});
+  table.add_row({report.value("/scenario/name"_json_pointer, options.scenario), fixed(bus_time_s, 3), fixed(wall_s, 3),
+                 wall_s > 0 ? fixed(bus_time_s / wall_s, 2) : "inf", fixed(cycles, 0), fixed(compute.figures.p50_us, 1),
+                 fixed(compute.figures.p99_us, 1), fixed(compute.figures.p999_us, 1), fixed(compute.figures.max_us, 1)});
+
+  const bool passed = report.value("/verdict/passed"_json_pointer, false);
+  std::string text = describe(machine) + "\n";
+  text += "daemon: " + command_line + ": " + (passed ? "PASS" : "FAIL");
+  if (report.contains("/stop/reason"_json_pointer)) {
+    text += ", stopped: " + report.value("/stop/reason"_json_pointer, std::string()) + " (" +
+            report.value("/stop/detail"_json_pointer, std::string()) + ")";
+  }
+  text += "\n\n" + table.render();
+  text += "wall time: the daemon's own (" + report_path.filename().string() + " wall_s); the process took " +
+          fixed(exit.wall_s, 3) + " s from start to exit\n";
+  text += "compute time: " + compute.source + "\n";
+  std::fputs(text.c_str(), stdout);
+  return exit.exit_code == kExitSafeStop ? kExitSafeStop : kExitOk;
+}
+
+}  // namespace legbench::commands

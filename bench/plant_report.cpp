@@ -1,5 +1,7 @@
 #include "bench/plant_report.h"
 
+#include "bench/gnuplot.h"
+
 #include <unistd.h>
 
 #include <csignal>
@@ -35,16 +37,6 @@ void commit(const fs::path& tmp, const fs::path& path) {
     fs::remove(tmp, ec);
     throw std::runtime_error("cannot write " + path.string() + ": " + ec.message());
   }
-}
-
-// A gnuplot single-quoted string: ' is written ''.
-std::string gnuplot_quote(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) {
-    out += c;
-    if (c == '\'') out += '\'';
-  }
-  return out + "'";
 }
 
 std::string linkage_text(const plant::LinkageParameters& l) {
@@ -185,19 +177,6 @@ std::string format_plant_summary(const config::Scenario& scenario, const PlantSu
   return out;
 }
 
-std::optional<fs::path> find_gnuplot() {
-  const char* path_env = std::getenv("PATH");
-  if (!path_env) return std::nullopt;
-  std::stringstream dirs(path_env);
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    const fs::path candidate = (dir.empty() ? fs::current_path() : fs::path(dir)) / "gnuplot";
-    std::error_code ec;
-    if (fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return std::nullopt;
-}
-
 std::string plant_plot_script(const fs::path& csv, const fs::path& png, const std::string& title) {
   std::string s;
   auto add = [&s](const std::string& text) {
@@ -206,8 +185,7 @@ std::string plant_plot_script(const fs::path& csv, const fs::path& png, const st
   };
   add("set datafile separator ','");
   add("set datafile columnheaders");
-  add("if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size 1500,1900 font 'sans,10' } "
-      "else { set terminal png size 1500,1900 }");
+  add(gnuplot_png_terminal(1500, 1900, 10));
   add("set output " + gnuplot_quote(png.string()));
   add("data = " + gnuplot_quote(csv.string()));
   add("set multiplot title " + gnuplot_quote(title) + " font ',14' noenhanced");
@@ -268,19 +246,16 @@ void write_plant_plot(const fs::path& gnuplot, const fs::path& csv, const fs::pa
   fs::path tmp = temporary_sibling(png);
   tmp += ".png";  // some terminals care about the extension
   const std::string script = plant_plot_script(csv, tmp, title);
-  // gnuplot's own output goes to stderr so that stdout stays the summary.
-  const std::string command = fmt::format("'{}' 1>&2", gnuplot.string());
-  std::FILE* pipe = ::popen(command.c_str(), "w");
-  if (!pipe) throw std::runtime_error("cannot start gnuplot (" + gnuplot.string() + "): " + std::strerror(errno));
-  // A gnuplot that dies early must not take us down with SIGPIPE.
-  void (*previous)(int) = std::signal(SIGPIPE, SIG_IGN);
-  std::fwrite(script.data(), 1, script.size(), pipe);
-  const int status = ::pclose(pipe);
-  std::signal(SIGPIPE, previous == SIG_ERR ? SIG_DFL : previous);
+  std::string failure;
+  try {
+    run_gnuplot(gnuplot, script);
+  } catch (const std::runtime_error& error) {
+    failure = error.what();
+  }
   std::error_code ec;
-  if (status != 0 || !fs::is_regular_file(tmp, ec) || fs::file_size(tmp, ec) == 0) {
+  if (!failure.empty() || !fs::is_regular_file(tmp, ec) || fs::file_size(tmp, ec) == 0) {
     fs::remove(tmp, ec);
-    throw std::runtime_error("gnuplot failed (exit status " + std::to_string(status) + ") drawing " + png.string());
+    throw std::runtime_error((failure.empty() ? std::string("gnuplot drew nothing") : failure) + " drawing " + png.string());
   }
   commit(tmp, png);
 }

@@ -27,9 +27,6 @@ void write_plant_csv(const std::filesystem::path& path, const std::vector<PlantS
 std::string format_plant_summary(const config::Scenario& scenario, const PlantSummary& summary,
                                  const plant::DriveSet& drives, const std::string& drive_source);
 
-// The gnuplot executable on PATH, if any.
-std::optional<std::filesystem::path> find_gnuplot();
-
 // Draws the figures from a CSV written by write_plant_csv into a PNG (through a temporary file, then
 // renamed): per joint angle (deg), velocity, acceleration and torque of the three methods over time, and
 // the toe path in the sagittal plane. Throws std::runtime_error if gnuplot fails.

@@ -21,6 +21,7 @@
 #include "bench/config/drive_data.h"
 #include "bench/config/scenario.h"
 #include "bench/plant_analysis.h"
+#include "bench/gnuplot.h"
 #include "bench/plant_report.h"
 
 namespace legbench::commands {

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/gnuplot.h"
 #include "bench/plant_report.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"

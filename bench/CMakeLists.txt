@@ -26,7 +26,8 @@ target_link_libraries(legbench_bench PUBLIC legbench_plant legbench_can legbench
 target_link_libraries(legbench_bench PUBLIC legbench_emulator)
 # `legbench run`: the CANopen master and the hip robot's clock (drivers/master, drivers/hip).
 target_link_libraries(legbench_bench PUBLIC legbench_master legbench_hip)
-target_compile_definitions(legbench_bench PUBLIC LEGBENCH_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(legbench_bench PUBLIC LEGBENCH_VERSION="${PROJECT_VERSION}"
+                           PRIVATE LEGBENCH_SIMBODY_VERSION="${Simbody_VERSION}")
 
 add_executable(legbench_cli main.cpp)
 set_target_properties(legbench_cli PROPERTIES OUTPUT_NAME legbench RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
   register_emulate_command(app, context);
   register_run_command(app, context);
   register_bench_command(app, context);
+  register_record_command(app, context);
+  register_check_command(app, context);
 
   try {
     app.parse(argc, argv);

@@ -29,6 +29,14 @@ legbench_test_folder(plant_tests plant legbench_plant)
 legbench_test_folder(bench_tests bench legbench_bench)
 legbench_test_folder(run_tests bench/run legbench_bench)
 legbench_test_folder(loop_tests bench/loop legbench_loop)
+
+# The real-time run of the daemon: alone on the machine (RUN_SERIAL), as a bench runs.
+file(GLOB realtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/realtime/*_test.cpp)
+add_executable(realtime_tests ${realtime_sources})
+add_dependencies(realtime_tests legbench_cli)
+target_link_libraries(realtime_tests PRIVATE legbench_test_support GTest::gtest_main nlohmann_json::nlohmann_json legbench_warnings)
+gtest_discover_tests(realtime_tests DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                     PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 if(TARGET legbench_can)
   legbench_test_folder(can_tests drivers/can legbench_can)
 

@@ -34,9 +34,8 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 constexpr auto kProgressTick = 500ms;
-// The run report's names: summary.json is the newer one (it is replacing report.json); when a
-// folder has both, summary.json is taken.
-constexpr const char* kReportNames[] = {"summary.json", "report.json"};
+// The run report (bench/run/run_report.h).
+constexpr const char* kReportNames[] = {"summary.json"};
 constexpr std::size_t kStderrTailLines = 20;
 constexpr const char* kSamplesFile = "samples.csv";
 constexpr const char* kComputeColumn = "compute_us";
@@ -187,7 +186,7 @@ int run_lockstep_bench(const LockstepBenchOptions& options) {
   if (report_path.empty()) {
     const std::string ending =
         exit.end_signal != 0 ? "killed by " + signal_name(exit.end_signal) : "exit " + std::to_string(exit.exit_code);
-    std::fprintf(stderr, "legbench bench lockstep: `%s` ended (%s) without a report.json or summary.json; its stderr:\n%s",
+    std::fprintf(stderr, "legbench bench lockstep: `%s` ended (%s) without a summary.json; its stderr:\n%s",
                  command_line.c_str(), ending.c_str(), last_lines(read_text(daemon_stderr), kStderrTailLines).c_str());
     return kExitSafeStop;
   }

@@ -27,5 +27,8 @@ void register_emulate_command(CLI::App& app, CommandContext& context);
 void register_run_command(CLI::App& app, CommandContext& context);
 // `legbench bench latency|lockstep` (bench_command.cpp): benchmarks of the bench, as tables.
 void register_bench_command(CLI::App& app, CommandContext& context);
+// `legbench record` (record_command.cpp) and `legbench check` (check_command.cpp): a run's DDS recording, judged again.
+void register_record_command(CLI::App& app, CommandContext& context);
+void register_check_command(CLI::App& app, CommandContext& context);
 
 }  // namespace legbench::commands

@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -31,8 +33,12 @@
 #include "bench/loop/realtime_clock.h"
 #include "bench/loop/realtime_setup.h"
 #include "bench/run/acceptance.h"
+#include "bench/gnuplot.h"
 #include "bench/run/bench_loop.h"
+#include "bench/run/bus_log.h"
+#include "bench/run/run_figures.h"
 #include "bench/run/embedded_bench.h"
+#include "bench/run/judge_recording.h"
 #include "bench/run/model_check.h"
 #include "bench/run/recorded_statistics.h"
 #include "bench/run/samples_table.h"
@@ -150,6 +156,7 @@ class ProgressReporter {
         status.progress = progress;
         status.cycle = static_cast<std::uint32_t>(loop_.cycle());
         status.cycles = static_cast<std::uint32_t>(loop_.planned_cycles());
+        status.planned_gait_cycles = static_cast<std::uint32_t>(loop_.planned_gait_cycles());
         if (have) {
           status.wakeup_latency = {summary.wakeup_latency.p50_us, summary.wakeup_latency.p99_us,
                                    summary.wakeup_latency.p999_us, summary.wakeup_latency.max_us};
@@ -231,15 +238,10 @@ void model_check_into(bench::RunStatistics& statistics, const fs::path& run_dir,
                       const config::BenchConfig& bench) {
   try {
     const bench::SamplesTable samples = bench::SamplesTable::read_csv(run_dir / "samples.csv");
-    bench::add_recorded_statistics(statistics, samples, bench.drives, scenario.contact.has_value());
-    const bench::ModelCheckResult check = bench::check_model(samples, scenario.parameters, bench.drives, scenario.hip_motion(),
-                                                                  scenario.contact.has_value());
+    // The same code as `legbench check`'s, so that a recording is judged as the daemon judges.
+    const bench::ModelCheckResult check = bench::judge_recording(statistics, samples, scenario, bench.drives);
     if (check.samples == 0) return;
     bench::write_model_check_csv(run_dir / "model_check.csv", samples, check);
-    statistics.model_checked = true;
-    statistics.torque_residual_rms_Nm = check.rms_residual_Nm;
-    statistics.torque_residual_peak_Nm = check.peak_residual_Nm;
-    statistics.torque_residual_fraction = check.rms_fraction();
     spdlog::info("model check over {} cycles: torque residual RMS {:.3f} / {:.3f} / {:.3f} N m, peak {:.3f} / {:.3f} / {:.3f} N m, "
                  "peak reported {:.3f} / {:.3f} / {:.3f} N m", check.samples, check.rms_residual_Nm[0], check.rms_residual_Nm[1],
                  check.rms_residual_Nm[2], check.peak_residual_Nm[0], check.peak_residual_Nm[1], check.peak_residual_Nm[2],
@@ -247,6 +249,29 @@ void model_check_into(bench::RunStatistics& statistics, const fs::path& run_dir,
   } catch (const std::exception& error) {
     spdlog::error("model check: {}", error.what());
   }
+}
+
+// OUT/NAME, or OUT/NAME-2, -3... when a run of the same second is there already.
+fs::path make_run_folder(const std::string& out, const std::string& name) {
+  for (int n = 1;; ++n) {
+    const fs::path dir = fs::path(out) / (n == 1 ? name : name + "-" + std::to_string(n));
+    std::error_code ec;
+    fs::create_directories(dir.parent_path(), ec);
+    if (ec) throw config::ConfigError(out + ": cannot create the runs folder: " + ec.message());
+    if (fs::create_directory(dir, ec)) return dir;
+    if (ec) throw config::ConfigError(dir.string() + ": cannot create the run folder: " + ec.message());
+  }
+}
+
+// The files of a run folder, with the two the report is about to write.
+std::vector<std::string> run_folder_files(const fs::path& dir) {
+  std::vector<std::string> files{"summary.json", "report.md"};
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (std::find(files.begin(), files.end(), name) == files.end()) files.push_back(name);
+  }
+  std::sort(files.begin() + 2, files.end());
+  return files;
 }
 
 int run_daemon(const RunOptions& options) {
@@ -280,14 +305,6 @@ int run_daemon(const RunOptions& options) {
   }
 
   const std::string run_id = scenario.name + "-" + utc_stamp(started, "%Y%m%dT%H%M%SZ") + "-" + std::to_string(::getpid());
-  const fs::path run_dir = fs::path(options.out) / run_id;
-  std::error_code ec;
-  fs::create_directories(run_dir, ec);
-  if (ec) throw config::ConfigError(run_dir.string() + ": cannot create the run folder: " + ec.message());
-  fs::copy_file(options.scenario, run_dir / "scenario.yaml", fs::copy_options::overwrite_existing, ec);
-  spdlog::info("run {}: scenario {} on {} ({}), folder {}", run_id, scenario.name,
-               bench.embedded() ? "the embedded emulator" : bench.bus, options.lockstep ? "lockstep" : "real time",
-               run_dir.string());
 
   // Telemetry first: late joiners of the dashboard see the run from its start.
   std::unique_ptr<telemetry::TelemetryQueue> queue;
@@ -299,6 +316,16 @@ int run_daemon(const RunOptions& options) {
     publisher = std::make_unique<telemetry::DdsPublisher>(
         *queue, telemetry::DdsPublisherOptions{.domain_id = static_cast<std::uint32_t>(options.domain), .run_id = run_id});
     publisher->start();
+    // Once, for recordings: what `legbench check` needs to judge the run without the daemon.
+    telemetry::RunInfoSample info;
+    info.bench = bench.bench;
+    info.scenario = scenario.name;
+    std::ifstream scenario_text(options.scenario);
+    info.set_scenario_yaml(std::string(std::istreambuf_iterator<char>(scenario_text), {}));
+    info.lockstep = options.lockstep;
+    info.period_s = static_cast<double>(bench.sync_period_ms) * 1e-3;
+    info.legbench_version = LEGBENCH_VERSION;
+    queue->post(info);
   }
 
   bench::ContactFeed contact(kContactFeedCapacity);
@@ -313,6 +340,23 @@ int run_daemon(const RunOptions& options) {
     bus = can::open_bus(bus_url);
   } catch (const can::BusError& error) {
     throw config::ConfigError(error.what());
+  }
+
+  // The run folder once everything that can refuse the run before it starts has had its say (the
+  // files, the bus), so that a refused run leaves no half-made folder behind.
+  const fs::path run_dir = make_run_folder(options.out, utc_stamp(started, "%Y%m%dT%H%M%SZ") + "-" + scenario.name);
+  std::error_code ec;
+  fs::copy_file(options.scenario, run_dir / "scenario.yaml", fs::copy_options::overwrite_existing, ec);
+  spdlog::info("run {}: scenario {} on {} ({}), folder {}", run_id, scenario.name,
+               bench.embedded() ? "the embedded emulator" : bench.bus, options.lockstep ? "lockstep" : "real time",
+               run_dir.string());
+  // The bus's candump log, on a connection of its own (a log that cannot be made is worth a warning,
+  // not the run).
+  std::unique_ptr<bench::BusLog> bus_log;
+  try {
+    bus_log = std::make_unique<bench::BusLog>(can::open_bus(bus_url), run_dir / "bus.log", bench::log_interface_name(bench.bus));
+  } catch (const std::exception& error) {
+    spdlog::warn("no bus log: {}", error.what());
   }
 
   std::unique_ptr<master::BusClock> bus_clock;
@@ -393,6 +437,10 @@ int run_daemon(const RunOptions& options) {
     for (const bench::AcceptanceCheck& check : verdict.checks) result.add({check.name, check.measured, check.limit, check.passed});
     queue->post(result);
   }
+  if (bus_log) {
+    bus_log->stop();
+    if (!bus_log->failure().empty()) spdlog::warn("the bus log ended early: {}", bus_log->failure());
+  }
   if (embedded) embedded->stop();
   if (publisher) publisher->stop();
 
@@ -437,9 +485,24 @@ int run_daemon(const RunOptions& options) {
     const std::lock_guard lock(notable_mutex);
     summary.notable_events = notable;
   }
+  summary.bench_config = bench;
+  if (const auto gnuplot = bench::find_gnuplot()) {
+    const bench::FigureOptions figures{.contact = scenario.contact.has_value() && embedded != nullptr,
+                                       .model_check = fs::exists(run_dir / "model_check.csv"),
+                                       .title = run_id};
+    try {
+      summary.figures = bench::draw_run_figures(*gnuplot, run_dir, figures);
+    } catch (const std::exception& error) {
+      summary.figures_note = std::string("The figures could not be drawn: ") + error.what() + ".";
+      spdlog::warn("{}", summary.figures_note);
+    }
+  } else {
+    summary.figures_note = "No figures: gnuplot is not installed (Debian package gnuplot-nox).";
+  }
+  summary.files = run_folder_files(run_dir);
   bench::write_run_report(run_dir, summary);
   if (!options.quiet) std::fprintf(stdout, "%s", bench::summary_text(summary).c_str());
-  spdlog::info("run {}: {} ({})", run_id, verdict.passed ? "PASS" : "FAIL", (run_dir / "report.json").string());
+  spdlog::info("run {}: {} ({})", run_id, verdict.passed ? "PASS" : "FAIL", (run_dir / "report.md").string());
 
   if (!outcome.setup_error.empty()) {
     spdlog::error("{}", outcome.setup_error);
@@ -496,7 +559,8 @@ void register_run_command(CLI::App& app, CommandContext& context) {
       "      the real bench (bus and node-ids from the bench file; SCHED_FIFO needs root or LimitRTPRIO)\n"
       "\n"
       "Phases: connect, configure, home, enable, ramp, gait, rest, disable, report. The run folder holds\n"
-      "scenario.yaml, samples.csv, events.log, report.json and summary.txt.\n"
+      "scenario.yaml, samples.csv, events.log, bus.log (candump), model_check.csv, the figures (PNG),\n"
+      "summary.json and report.md; by default under runs/<UTC time>-<scenario>/.\n"
       "Exit status: 0 pass, 1 the run completed but failed a check, 2 bad input or a configuration the bench\n"
       "refused (bus load, identity, a drive that does not come up), 3 safe stop (the report says why).");
   run->callback([options, &context] { context.exit_code = run_daemon(*options); });

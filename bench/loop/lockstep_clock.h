@@ -2,8 +2,9 @@
 // The lockstep clock (architecture.md, "Two clocks"): virtual time that advances exactly one period
 // per cycle and never sleeps, so a run is deterministic and as fast as the CPU allows. The emulator
 // steps its physics one period per SYNC and answers before the next, so the loop only has to wait
-// for frames, not for time. Nothing is ever late in virtual time: latency, compute time and overruns
-// are always 0 (the lockstep run's speed is a benchmark's business, not the loop's statistics).
+// for frames, not for time. Nothing is ever late in virtual time: latency and overruns are always 0.
+// The compute time is the host's: the wall time (CLOCK_MONOTONIC) from one return to the next call,
+// which in lockstep includes the exchange with the emulated drives (what a cycle costs this machine).
 
 #include <chrono>
 #include <cstdint>
@@ -30,6 +31,7 @@ class LockstepClock final : public LoopClock {
   std::int64_t now_ns_;
   std::uint64_t cycle_ = 0;
   bool started_ = false;
+  std::int64_t returned_wall_ns_ = 0;  // CLOCK_MONOTONIC at the last return
 };
 
 }  // namespace legbench::loop

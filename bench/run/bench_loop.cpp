@@ -221,6 +221,8 @@ void BenchLoop::observe(CycleObservation& o) {
     }
   }
   o.target_rad = matched_target_;
+  measurement_age_ = 0;
+  for (const DriveObservation& d : o.drives) measurement_age_ = std::max(measurement_age_, d.cycles_since_tpdo);
   emcy_this_cycle_ = {};
   drive_fault_event_ = {};
   forward_master_events(o);
@@ -445,20 +447,22 @@ void BenchLoop::record_cycle(const loop::CycleTiming& timing, double compute_us)
   }
   row.wakeup_latency_us = static_cast<double>(timing.latency_ns) * 1e-3;
   row.compute_us = compute_us;
+  row.measurement_age_cycles = measurement_age_;
   parts_.recorder.record(row);
 }
 
 void BenchLoop::push_telemetry(std::int64_t run_time_ns) {
   if (parts_.contact != nullptr) {
-    // Contact samples carry the time of the plant state they describe. Take those up to now: in
+    // Contact samples carry the bus time of the plant state they describe. Take those up to now: in
     // lockstep the one for now is in by the time the TPDOs for now are (the emulator stepped to this
-    // state before it answered this SYNC), so the recording repeats exactly; a newer one waits.
+    // state before it answered this SYNC), so the recording repeats exactly; in real time a late one
+    // leaves the previous cycle's in place; a newer one waits.
     for (;;) {
       if (!have_pending_contact_) {
         if (!parts_.contact->try_pop(pending_contact_)) break;
         have_pending_contact_ = true;
       }
-      if (parts_.master.clock().is_lockstep() && pending_contact_.run_time_ns > run_time_ns) break;
+      if (pending_contact_.run_time_ns > run_time_ns) break;
       latest_contact_ = pending_contact_;
       have_contact_ = true;
       have_pending_contact_ = false;
@@ -469,6 +473,8 @@ void BenchLoop::push_telemetry(std::int64_t run_time_ns) {
   telemetry::JointStateSample joints;
   joints.run_time_ns = run_time_ns;
   joints.wall_time_ns = wall_clock_ns();
+  joints.scenario_time_ns = std::llround(warp_now_.tau_s * 1e9);
+  joints.phase = to_string(current_);
   for (int j = 0; j < kJointCount; ++j) {
     const master::Cia402Drive& drive = *parts_.drives[j];
     telemetry::JointValues& v = joints.joints[j];
@@ -478,6 +484,8 @@ void BenchLoop::push_telemetry(std::int64_t run_time_ns) {
     v.commanded_torque_Nm = feedforward_now_.joint_torque_Nm[j];
     v.actual_torque_Nm = drive.torque_Nm();
     v.following_error_rad = v.target_position_rad - v.actual_position_rad;
+    v.current_A = drive.current_A();
+    v.statusword = drive.statusword();
   }
   parts_.telemetry->try_push(joints);
   if (settings_.drive_status_every > 0 && cycle_index_ % static_cast<std::uint64_t>(settings_.drive_status_every) == 0) {
@@ -542,6 +550,9 @@ LoopOutcome BenchLoop::run() {
         } else {
           drive->disable();
         }
+        // The controlword of this cycle was made by update() before the supervisor spoke: make it
+        // again, so that the quick stop goes out with this cycle's SYNC, not the next one's.
+        drive->update();
       }
       hold_measured();
       const bool all_off = std::all_of(parts_.drives.begin(), parts_.drives.end(), [](const master::Cia402Drive* d) {

@@ -112,6 +112,9 @@ class BenchLoop {
   const loop::CycleStats& cycle_stats() const { return cycle_stats_; }
   double period_s() const { return period_s_; }
   std::uint64_t planned_cycles() const { return planned_cycles_; }
+  // The gait phase's loop cycles: fixed in the constructor (the scenario, --cycles, the period) and never
+  // written again, so any thread may read it from the start, long before the outcome is returned.
+  std::uint64_t planned_gait_cycles() const { return outcome_.planned_gait_cycles; }
 
  private:
   struct Observation;
@@ -165,6 +168,7 @@ class BenchLoop {
   std::array<plant::JointVector, kMeasurementAgeLimit> reference_for_now_history_{};
   std::array<bool, kMeasurementAgeLimit> tracking_for_now_history_{};
   plant::JointVector matched_target_ = plant::JointVector::Zero();
+  int measurement_age_ = 0;  // the row's CycleRecord::measurement_age_cycles
   plant::JointTrajectorySample reference_{};
   plant::WarpSample warp_now_{};   // the hip robot's scenario time at this cycle
   plant::WarpSample warp_sent_{};  // the clock sent this cycle (for the next)

@@ -55,7 +55,7 @@ EmbeddedBench::EmbeddedBench(const config::Scenario& scenario, const plant::LegP
     options.on_step = [contact, period](const plant::PlantState& state, std::chrono::nanoseconds time) {
       telemetry::ContactSample sample;
       // The step ran on the SYNC at `time` and reached the state of the next SYNC, which the drives
-      // report then: that is the time the sample describes (lockstep: exact; real time: wall-based).
+      // report then: that is the time the sample describes (bus time: SYNCs x period, in both modes).
       sample.run_time_ns = (time + period).count();
       for (int i = 0; i < 3; ++i) {
         sample.heel_force_N[i] = state.contact.heel_N[i];

@@ -89,6 +89,9 @@ ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& 
   const std::array<const std::vector<double>*, 3> toe{&t.column("toe_force_x_N"), &t.column("toe_force_y_N"),
                                                       &t.column("toe_force_z_N")};
   const std::vector<std::string>& phase = t.phases();
+  // Rows with a late TPDO hold an earlier SYNC's values at this row's time: a fit through them would
+  // see a jump that the leg never made. Recordings without the column (DDS) have every row fresh.
+  const std::vector<double>* age = t.has("measurement_age_cycles") ? &t.column("measurement_age_cycles") : nullptr;
   FeedforwardModel model(leg, drives);
 
   ModelCheckResult result;
@@ -97,7 +100,7 @@ ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& 
   plant::JointVector sum_squares = plant::JointVector::Zero();
   const auto in_gait = [&](std::size_t k) {
     for (std::size_t i = k - kSmoothingRows; i <= k + kSmoothingRows; ++i) {
-      if (phase[i] != "gait") return false;
+      if (phase[i] != "gait" || (age != nullptr && (*age)[i] != 0.0)) return false;
     }
     return true;
   };

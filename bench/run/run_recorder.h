@@ -45,6 +45,9 @@ struct CycleRecord {
   bool contact_known = false;
   double wakeup_latency_us = 0.0;
   double compute_us = 0.0;
+  // SYNCs since the oldest of the drives' TPDO1s in this row was sent for: 0 when every drive answered
+  // the latest SYNC in time; more when a TPDO came late (its values are of an earlier SYNC).
+  int measurement_age_cycles = 0;
 };
 
 // The header of samples.csv (units in the names; angles in rad as everywhere inside).

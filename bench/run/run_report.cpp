@@ -4,6 +4,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <Eigen/Core>
+#include <dds/version.h>
 #include <nlohmann/json.hpp>
 
 namespace legbench::bench {
@@ -27,7 +29,39 @@ std::string fixed(double value, int decimals) {
   return buffer;
 }
 
+nlohmann::json bench_json(const config::BenchConfig& b) {
+  nlohmann::json drives = nlohmann::json::array();
+  for (const plant::DriveParameters& d : b.drives) {
+    drives.push_back({{"motor", d.motor.name}, {"ratio", plant::total_ratio(d)}, {"efficiency", plant::total_efficiency(d)}});
+  }
+  return {{"source", b.source},
+          {"bench", b.bench},
+          {"bus", b.bus},
+          {"sync_period_ms", b.sync_period_ms},
+          {"nodes", {{"knee", b.nodes[0]}, {"ankle_pf", b.nodes[1]}, {"ankle_ie", b.nodes[2]}}},
+          {"hip_node", b.hip_node},
+          {"drives_source", b.drives_source},
+          {"drives", drives},
+          {"limits",
+           {{"following_error_stop_rad", b.limits.following_error_stop_rad},
+            {"following_error_window_rad", b.limits.following_error_window_rad},
+            {"hard_margin_rad", b.limits.hard_margin_rad},
+            {"ramp_speed_radps", b.limits.ramp_speed_radps},
+            {"missing_tpdo_cycles", b.limits.missing_tpdo_cycles},
+            {"overruns_in_a_row", b.limits.overruns_in_a_row}}},
+          {"realtime", {{"priority", b.realtime.priority}, {"cpu", b.realtime.cpu}, {"lock_memory", b.realtime.lock_memory}}},
+          {"lead_in_s", b.lead_in_s}};
+}
+
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> run_versions() {
+  return {{"legbench", LEGBENCH_VERSION},
+          {"cyclonedds", DDS_VERSION},
+          {"simbody", LEGBENCH_SIMBODY_VERSION},
+          {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                        std::to_string(EIGEN_MINOR_VERSION)}};
+}
 
 std::string summary_text(const RunSummary& s) {
   std::string text;
@@ -69,6 +103,54 @@ std::string summary_text(const RunSummary& s) {
   return text;
 }
 
+std::string report_markdown(const RunSummary& s) {
+  std::string md;
+  md += "# Run " + s.run_id + ": " + (s.verdict.passed ? "PASS" : "FAIL") + "\n\n";
+  md += "Scenario **" + s.scenario + "** (`" + s.scenario_source + "`), bench **" + s.bench + "**, bus " + s.bus + ", " +
+        (s.lockstep ? "lockstep (virtual time)" : "real time") + ".  \n";
+  md += std::to_string(s.cycles) + " cycles of " + fixed(s.period_s * 1e3, 1) + " ms = " + fixed(s.run_time_s, 3) +
+        " s of bus time in " + fixed(s.wall_s, 3) + " s of wall time; started " + s.started_utc + ", ended " + s.ended_utc +
+        ".\n\n";
+  if (!s.stop_reason.empty()) md += "**Safe stop: " + s.stop_reason + "** — " + s.stop_detail + "\n\n";
+  md += "## Checks\n\n| check | measured | limit | unit | result |\n|---|---:|---:|---|---|\n";
+  for (const AcceptanceCheck& c : s.verdict.checks) {
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %.6g | %.6g | %s | %s |\n", c.name.c_str(), c.measured, c.limit, c.unit.c_str(),
+                  c.passed ? "ok" : "**FAILED**");
+    md += line;
+  }
+  md += "\n## Figures\n\n";
+  if (s.figures.empty()) md += s.figures_note.empty() ? "No figures.\n" : s.figures_note + "\n";
+  for (const RunFigure& f : s.figures) md += "### " + f.title + "\n\n![" + f.title + "](" + f.file + ")\n\n";
+  md += "\n## Phases\n\n| phase | first cycle | last cycle |\n|---|---:|---:|\n";
+  for (const PhaseSpan& p : s.phases) {
+    md += "| " + std::string(to_string(p.phase)) + " | " + std::to_string(p.first_cycle) + " | " + std::to_string(p.last_cycle) + " |\n";
+  }
+  const auto latency_row = [](const char* name, const LatencyFigures& f) {
+    return std::string("| ") + name + " | " + fixed(f.p50_us, 1) + " | " + fixed(f.p99_us, 1) + " | " + fixed(f.p999_us, 1) + " | " +
+           fixed(f.max_us, 1) + " |\n";
+  };
+  md += "\n## Loop\n\n| us | p50 | p99 | p99.9 | max |\n|---|---:|---:|---:|---:|\n";
+  md += latency_row("wake-up latency", s.wakeup_latency);
+  md += latency_row("compute time", s.compute_time);
+  md += "\nOverruns " + std::to_string(s.overruns) + "; telemetry " + std::to_string(s.telemetry_samples) + " samples, " +
+        std::to_string(s.telemetry_overflows) + " lost; recording " + std::to_string(s.recorded_rows) + " rows, " +
+        std::to_string(s.recording_lost) + " lost; bus " + std::to_string(s.frames_sent) + " frames sent, " +
+        std::to_string(s.frames_received) + " received, " + std::to_string(s.tpdos_missed) + " TPDOs missed.\n";
+  for (const std::string& w : s.realtime_warnings) md += "\n> warning: " + w + "\n";
+  if (!s.notable_events.empty()) {
+    md += "\n## Events\n\n```\n";
+    for (const std::string& e : s.notable_events) md += e + "\n";
+    md += "```\n";
+  }
+  md += "\n## Files\n\n";
+  for (const std::string& f : s.files) md += "- [" + f + "](" + f + ")\n";
+  md += "\nVersions:";
+  for (const auto& [name, version] : run_versions()) md += " " + name + " " + version;
+  md += ".\n";
+  return md;
+}
+
 void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
   nlohmann::json checks = nlohmann::json::array();
   for (const AcceptanceCheck& c : s.verdict.checks) {
@@ -78,6 +160,10 @@ void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
   for (const PhaseSpan& p : s.phases) {
     phases.push_back({{"phase", std::string(to_string(p.phase))}, {"first_cycle", p.first_cycle}, {"last_cycle", p.last_cycle}});
   }
+  nlohmann::json figures = nlohmann::json::array();
+  for (const RunFigure& f : s.figures) figures.push_back({{"file", f.file}, {"title", f.title}});
+  nlohmann::json versions = nlohmann::json::object();
+  for (const auto& [name, version] : run_versions()) versions[name] = version;
   const nlohmann::json report = {
       {"run_id", s.run_id},
       {"scenario", {{"name", s.scenario}, {"source", s.scenario_source}}},
@@ -100,13 +186,17 @@ void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
         {"compute_time", latency_json(s.compute_time)},
         {"overruns", s.overruns}}},
       {"telemetry", {{"samples", s.telemetry_samples}, {"overflows", s.telemetry_overflows}}},
-      {"recording", {{"rows", s.recorded_rows}, {"lost", s.recording_lost}, {"files", {"samples.csv", "events.log"}}}},
+      {"recording", {{"rows", s.recorded_rows}, {"lost", s.recording_lost}}},
+      {"files", s.files},
+      {"figures", figures},
+      {"versions", versions},
+      {"bench_config", bench_json(s.bench_config)},
       {"bus_traffic", {{"frames_sent", s.frames_sent}, {"frames_received", s.frames_received}, {"tpdos_missed", s.tpdos_missed}}},
       {"realtime_warnings", s.realtime_warnings},
       {"events", s.notable_events},
   };
-  write_file(dir / "report.json", report.dump(2) + "\n");
-  write_file(dir / "summary.txt", summary_text(s));
+  write_file(dir / "summary.json", report.dump(2) + "\n");
+  write_file(dir / "report.md", report_markdown(s));
 }
 
 }  // namespace legbench::bench

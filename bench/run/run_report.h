@@ -1,16 +1,22 @@
 #pragma once
 // The report of a run, written into its folder at the end (also after a safe stop):
-//   report.json   everything below, for tools (the dashboard's past-runs page, CI)
-//   summary.txt   the same for a person: verdict first, then each check, the stop reason, timing
-// The per-cycle data are in samples.csv and events.log (run_recorder.h), written during the run.
+//   summary.json  everything below, for tools (the dashboard's past-runs page, CI, `legbench check`):
+//                 verdict, checks, run id, versions, bench configuration, timing, files
+//   report.md     the same for a person: verdict first, each check, the stop reason, the figures
+//                 (run_figures.h: PNGs beside it), timing, events, the files of the folder
+// The per-cycle data are in samples.csv and events.log (run_recorder.h), written during the run, the
+// bus in bus.log (bus_log.h).
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench/loop/cycle_stats.h"
+#include "bench/config/bench_config.h"
 #include "bench/run/acceptance.h"
+#include "bench/run/run_figures.h"
 #include "bench/run/run_phase.h"
 
 namespace legbench::bench {
@@ -48,10 +54,19 @@ struct RunSummary {
   std::uint64_t tpdos_missed = 0;
   std::vector<std::string> realtime_warnings;
   std::vector<std::string> notable_events;  // faults and warnings, in order
+  config::BenchConfig bench_config;
+  std::vector<RunFigure> figures;            // drawn into the folder (empty: no gnuplot)
+  std::string figures_note;                  // why there are none, when there are none
+  std::vector<std::string> files;            // the folder's files, for the report's list
 };
 
-// report.json and summary.txt in dir; std::runtime_error naming the file when one cannot be written.
+// The versions a run was made with: legbench and the libraries that shape its numbers.
+std::vector<std::pair<std::string, std::string>> run_versions();
+
+// summary.json and report.md in dir; std::runtime_error naming the file when one cannot be written.
 void write_run_report(const std::filesystem::path& dir, const RunSummary& summary);
+// The terminal's summary: verdict, checks, phases, loop, events.
 std::string summary_text(const RunSummary& summary);
+std::string report_markdown(const RunSummary& summary);
 
 }  // namespace legbench::bench

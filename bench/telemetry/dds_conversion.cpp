@@ -41,9 +41,11 @@ void to_msg(const JointStateSample& in, const char* run_id, std::uint64_t seq, l
   out.wall_time_ns = in.wall_time_ns;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const JointValues& v = in.joints[j];
-    out.joints[j] = {v.target_position_rad, v.actual_position_rad, v.actual_velocity_radps,
-                     v.commanded_torque_Nm, v.actual_torque_Nm,    v.following_error_rad};
+    out.joints[j] = {v.target_position_rad, v.actual_position_rad, v.actual_velocity_radps, v.commanded_torque_Nm,
+                     v.actual_torque_Nm,    v.following_error_rad, v.current_A,             v.statusword};
   }
+  out.scenario_time_ns = in.scenario_time_ns;
+  out.phase = writable(in.phase.c_str());
 }
 
 void to_msg(const DriveStatusSample& in, const char* run_id, legbench_msg_DriveStatus& out) {
@@ -83,6 +85,18 @@ void to_msg(const RunStatusSample& in, const char* run_id, legbench_msg_RunStatu
   out.wakeup_latency = to_msg(in.wakeup_latency);
   out.compute_time = to_msg(in.compute_time);
   out.overruns = in.overruns;
+  out.planned_gait_cycles = in.planned_gait_cycles;
+}
+
+void to_msg(const RunInfoSample& in, const char* run_id, legbench_msg_RunInfo& out) {
+  out.run_id = writable(run_id);
+  out.bench = writable(in.bench.c_str());
+  out.scenario = writable(in.scenario.c_str());
+  out.scenario_yaml = writable(in.scenario_yaml.c_str());
+  out.scenario_yaml_truncated = in.scenario_yaml_truncated;
+  out.lockstep = in.lockstep;
+  out.period_s = in.period_s;
+  out.legbench_version = writable(in.legbench_version.c_str());
 }
 
 void to_msg(const AcceptanceResultSample& in, const char* run_id, legbench_msg_AcceptanceCheck* checks,
@@ -104,10 +118,12 @@ JointStateSample from_msg(const legbench_msg_JointState& in) {
   JointStateSample out;
   out.run_time_ns = in.run_time_ns;
   out.wall_time_ns = in.wall_time_ns;
+  out.scenario_time_ns = in.scenario_time_ns;
+  out.phase.assign(text_of(in.phase));
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const legbench_msg_JointSample& v = in.joints[j];
-    out.joints[j] = {v.target_position_rad, v.actual_position_rad, v.actual_velocity_radps,
-                     v.commanded_torque_Nm, v.actual_torque_Nm,    v.following_error_rad};
+    out.joints[j] = {v.target_position_rad, v.actual_position_rad, v.actual_velocity_radps, v.commanded_torque_Nm,
+                     v.actual_torque_Nm,    v.following_error_rad, v.current_A,             v.statusword};
   }
   return out;
 }
@@ -152,6 +168,20 @@ RunStatusSample from_msg(const legbench_msg_RunStatus& in) {
   out.wakeup_latency = from_msg(in.wakeup_latency);
   out.compute_time = from_msg(in.compute_time);
   out.overruns = in.overruns;
+  out.planned_gait_cycles = in.planned_gait_cycles;
+  return out;
+}
+
+RunInfoSample from_msg(const legbench_msg_RunInfo& in) {
+  RunInfoSample out;
+  out.bench.assign(text_of(in.bench));
+  out.scenario.assign(text_of(in.scenario));
+  out.set_scenario_yaml(text_of(in.scenario_yaml));
+  // Cut by the daemon, or (a longer text from another writer) here: either way not the whole file.
+  out.scenario_yaml_truncated = out.scenario_yaml_truncated || in.scenario_yaml_truncated;
+  out.lockstep = in.lockstep;
+  out.period_s = in.period_s;
+  out.legbench_version.assign(text_of(in.legbench_version));
   return out;
 }
 

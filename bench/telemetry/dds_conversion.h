@@ -16,6 +16,7 @@ void to_msg(const DriveStatusSample& in, const char* run_id, legbench_msg_DriveS
 void to_msg(const ContactSample& in, const char* run_id, legbench_msg_Contact& out);
 void to_msg(const EventSample& in, const char* run_id, legbench_msg_Event& out);
 void to_msg(const RunStatusSample& in, const char* run_id, legbench_msg_RunStatus& out);
+void to_msg(const RunInfoSample& in, const char* run_id, legbench_msg_RunInfo& out);
 // `checks` must have room for kMaxAcceptanceChecks; out.checks points into it.
 void to_msg(const AcceptanceResultSample& in, const char* run_id, legbench_msg_AcceptanceCheck* checks,
             legbench_msg_AcceptanceResult& out);
@@ -25,6 +26,7 @@ DriveStatusSample from_msg(const legbench_msg_DriveStatus& in);
 ContactSample from_msg(const legbench_msg_Contact& in);
 EventSample from_msg(const legbench_msg_Event& in);
 RunStatusSample from_msg(const legbench_msg_RunStatus& in);
+RunInfoSample from_msg(const legbench_msg_RunInfo& in);
 AcceptanceResultSample from_msg(const legbench_msg_AcceptanceResult& in);
 
 }  // namespace legbench::telemetry

@@ -48,6 +48,7 @@ const dds_topic_descriptor_t& topic_descriptor(Topic topic) {
     case Topic::event: return legbench_msg_Event_desc;
     case Topic::run_status: return legbench_msg_RunStatus_desc;
     case Topic::acceptance_result: return legbench_msg_AcceptanceResult_desc;
+    case Topic::run_info: return legbench_msg_RunInfo_desc;
   }
   return legbench_msg_JointState_desc;  // unreachable: every enumerator is handled above
 }

@@ -147,13 +147,17 @@ void DdsPublisher::write(const StatusSample& sample) {
           legbench_msg_RunStatus msg;
           to_msg(s, run_id, msg);
           count_write(Topic::run_status, dds_write(dds_->writers[topic_index(Topic::run_status)], &msg));
-        } else {
-          static_assert(std::is_same_v<S, AcceptanceResultSample>);
+        } else if constexpr (std::is_same_v<S, AcceptanceResultSample>) {
           std::array<legbench_msg_AcceptanceCheck, kMaxAcceptanceChecks> checks;
           legbench_msg_AcceptanceResult msg;
           to_msg(s, run_id, checks.data(), msg);
           count_write(Topic::acceptance_result,
                       dds_write(dds_->writers[topic_index(Topic::acceptance_result)], &msg));
+        } else {
+          static_assert(std::is_same_v<S, RunInfoSample>);
+          legbench_msg_RunInfo msg;
+          to_msg(s, run_id, msg);
+          count_write(Topic::run_info, dds_write(dds_->writers[topic_index(Topic::run_info)], &msg));
         }
       },
       sample);

@@ -47,7 +47,7 @@ struct DdsPublisherStats {
 };
 
 // One line for the log at the end of a run, e.g. "telemetry run r1: 15000 samples written
-// (JointState 5000, DriveStatus 5000, Contact 5000, Event 2, RunStatus 12, AcceptanceResult 1),
+// (JointState 5000, DriveStatus 5000, Contact 5000, Event 2, RunStatus 12, AcceptanceResult 1, RunInfo 1),
 // 0 ring overflows, 0 write errors".
 std::string summary(const std::string& run_id, const DdsPublisherStats& stats);
 

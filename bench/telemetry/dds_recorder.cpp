@@ -31,7 +31,7 @@ std::size_t take_all(dds_entity_t reader, const std::string& run_id, std::vector
       const Msg& msg = *static_cast<const Msg*>(samples[i]);
       const std::string_view sample_run = msg.run_id == nullptr ? std::string_view() : std::string_view(msg.run_id);
       if (!run_id.empty() && sample_run != run_id) continue;
-      Received<Sample> received{std::string(sample_run), 0, from_msg(msg)};
+      Received<Sample> received{std::string(sample_run), 0, from_msg(msg), infos[i].source_timestamp};
       if constexpr (std::is_same_v<Msg, legbench_msg_JointState>) received.seq = msg.seq;
       out.push_back(std::move(received));
       ++kept;
@@ -84,6 +84,7 @@ std::size_t DdsRecorder::poll() {
   kept += take_all<legbench_msg_RunStatus>(r[topic_index(Topic::run_status)], run, run_statuses_);
   kept += take_all<legbench_msg_AcceptanceResult>(r[topic_index(Topic::acceptance_result)], run,
                                                   acceptance_results_);
+  kept += take_all<legbench_msg_RunInfo>(r[topic_index(Topic::run_info)], run, run_infos_);
   return kept;
 }
 
@@ -121,6 +122,7 @@ void DdsRecorder::clear() {
   events_.clear();
   run_statuses_.clear();
   acceptance_results_.clear();
+  run_infos_.clear();
 }
 
 }  // namespace legbench::telemetry

@@ -1,16 +1,17 @@
 #pragma once
 // DdsRecorder: subscribes to every legbench telemetry topic (dds_topics.h) on a domain and turns
 // what arrives back into the C++ samples of telemetry_sample.h, kept in memory in arrival order.
-// Tests use it now; the dashboard and a file recorder build on it later.
+// Tests and `legbench record` use it; the dashboard builds on it later.
 //
 //   DdsRecorder recorder({.domain_id = 0, .run_id = "bench1-20261214T0300Z"});  // "" = every run
 //   recorder.wait_until([](const DdsRecorder& r) { return r.joint_states().size() >= 5000; }, 10s);
 //   for (const auto& js : recorder.joint_states()) use(js.seq, js.sample.joints[0]);
 //
 // Its readers are reliable and keep-all, with the topic's durability: transient-local for Event,
-// RunStatus and AcceptanceResult, so a recorder started late still gets what the writers keep. It
-// does not own a thread: poll() (or wait_until(), which polls) takes the samples on the caller's
-// thread, which must call it often enough — Cyclone holds what arrives in between (keep-all).
+// RunStatus, AcceptanceResult and RunInfo, so a recorder started late still gets what the writers
+// keep. It does not own a thread: poll() (or wait_until(), which polls) takes the samples on the
+// caller's thread, which must call it often enough — Cyclone holds what arrives in between (keep-all).
+// `legbench record` (bench/commands/record_command.cpp) polls, writes and clear()s.
 // Setup failures throw TelemetryError (dds_entities.h) with Cyclone's reason.
 
 #include <chrono>
@@ -30,6 +31,9 @@ struct Received {
   std::string run_id;
   std::uint64_t seq = 0;  // JointState's sequence number; 0 for the other topics
   T sample;
+  // When the writer wrote it (the DDS source timestamp, CLOCK_REALTIME of the writer's host). One
+  // writer thread writes every topic of a run, so these order samples across topics as written.
+  std::int64_t source_time_ns = 0;
 };
 
 struct DdsRecorderOptions {
@@ -57,6 +61,8 @@ class DdsRecorder {
   const std::vector<Received<EventSample>>& events() const { return events_; }
   const std::vector<Received<RunStatusSample>>& run_statuses() const { return run_statuses_; }
   const std::vector<Received<AcceptanceResultSample>>& acceptance_results() const { return acceptance_results_; }
+  const std::vector<Received<RunInfoSample>>& run_infos() const { return run_infos_; }
+  // Forgets what was kept (a long recording takes, uses and clears, so memory stays bounded).
   void clear();
 
  private:
@@ -70,6 +76,7 @@ class DdsRecorder {
   std::vector<Received<EventSample>> events_;
   std::vector<Received<RunStatusSample>> run_statuses_;
   std::vector<Received<AcceptanceResultSample>> acceptance_results_;
+  std::vector<Received<RunInfoSample>> run_infos_;
 };
 
 }  // namespace legbench::telemetry

@@ -53,12 +53,16 @@ struct JointValues {
   double commanded_torque_Nm = 0;
   double actual_torque_Nm = 0;
   double following_error_rad = 0;
+  double current_A = 0;            // motor current actual (mean over the period)
+  std::uint16_t statusword = 0;    // 6041h
   friend bool operator==(const JointValues&, const JointValues&) = default;
 };
 
 struct JointStateSample {
   std::int64_t run_time_ns = 0;   // since the run started (virtual time in lockstep)
   std::int64_t wall_time_ns = 0;  // CLOCK_REALTIME when the sample was taken
+  std::int64_t scenario_time_ns = 0;  // the hip robot's scenario time at this cycle (the warped clock)
+  FixedText<12> phase;            // the run's phase (bench/run/run_phase.h names)
   std::array<JointValues, kJointCount> joints{};
   friend bool operator==(const JointStateSample&, const JointStateSample&) = default;
 };
@@ -115,7 +119,31 @@ struct RunStatusSample {
   LatencyStats wakeup_latency;
   LatencyStats compute_time;
   std::uint64_t overruns = 0;
+  std::uint32_t planned_gait_cycles = 0;  // loop cycles the gait phase takes (fixed when the run is planned)
   friend bool operator==(const RunStatusSample&, const RunStatusSample&) = default;
+};
+
+// What a recording needs to judge the run again without the daemon (`legbench check`), posted once
+// when the telemetry starts. The scenario's text rides along whole up to kMaxScenarioYamlBytes (the
+// shipped scenarios are 1-4 KiB); it is the one large status sample, and it makes every slot of the
+// status ring this large (256 slots: about 4 MiB, allocated once) — the price of keeping the samples
+// free of heap.
+inline constexpr std::size_t kMaxScenarioYamlBytes = 16383;
+
+struct RunInfoSample {
+  FixedText<64> bench;
+  FixedText<64> scenario;  // its name
+  FixedText<kMaxScenarioYamlBytes + 1> scenario_yaml;
+  bool scenario_yaml_truncated = false;  // the file was longer than kMaxScenarioYamlBytes: the text is cut
+  bool lockstep = false;
+  double period_s = 0;
+  FixedText<32> legbench_version;
+
+  void set_scenario_yaml(std::string_view text) {
+    scenario_yaml.assign(text);
+    scenario_yaml_truncated = text.size() > kMaxScenarioYamlBytes;
+  }
+  friend bool operator==(const RunInfoSample&, const RunInfoSample&) = default;
 };
 
 struct AcceptanceCheckSample {
@@ -150,6 +178,6 @@ struct AcceptanceResultSample {
 };
 
 using LoopSample = std::variant<JointStateSample, DriveStatusSample, ContactSample, EventSample>;
-using StatusSample = std::variant<EventSample, RunStatusSample, AcceptanceResultSample>;
+using StatusSample = std::variant<EventSample, RunStatusSample, AcceptanceResultSample, RunInfoSample>;
 
 }  // namespace legbench::telemetry

@@ -35,6 +35,26 @@ EmulatedDriveConfig drive_config(const plant::DriveParameters& drive, const Axis
   return config;
 }
 
+// Lockstep (DriveEmulator::after_step_): EMCYs (COB-ID 081h-0FFh) wait for the next SYNC, every other
+// frame goes on.
+class EmcyHolder final : public FrameSink {
+ public:
+  EmcyHolder(FrameSink& out, FrameList& held) : out_(out), held_(held) {}
+  void send(const can::CanFrame& frame) override {
+    const bool emcy = !frame.is_extended() && frame.id() > 0x080 && frame.id() <= 0x0FF;
+    if (emcy) {
+      held_.send(frame);
+    } else {
+      out_.send(frame);
+    }
+  }
+  void flush() override { out_.flush(); }
+
+ private:
+  FrameSink& out_;
+  FrameList& held_;
+};
+
 EmulatorOptions with_holding_brakes(EmulatorOptions options) {
   options.physics.holding_brakes = options.holding_brakes;
   return options;
@@ -175,6 +195,8 @@ void DriveEmulator::on_sync(FrameSink& out) {
   maybe_rebuild_physics();
   ++sync_count_;
   if (options_.lockstep) now_ = period_ * static_cast<std::int64_t>(sync_count_);
+  for (const can::CanFrame& frame : after_step_.frames()) out.send(frame);
+  after_step_.clear();
   if (!first_sync_) first_sync_ = now_;
   for (int i = 0; i < kAxisCount; ++i) {
     EmulatedDrive& d = drive(i);
@@ -188,9 +210,11 @@ void DriveEmulator::on_sync(FrameSink& out) {
     pending_clock_.reset();
   }
   const AxisFeedbacks& feedback = physics_->step(commands_);
-  if (options_.on_step) options_.on_step(physics_->plant_state(), now_);
+  if (options_.on_step) options_.on_step(physics_->plant_state(), period_ * static_cast<std::int64_t>(sync_count_));
+  EmcyHolder holding_emcys(out, after_step_);
+  FrameSink& after = options_.lockstep ? static_cast<FrameSink&>(holding_emcys) : out;
   for (int i = 0; i < kAxisCount; ++i) {
-    drive(i).sync_end(feedback[static_cast<std::size_t>(i)], now_, out);
+    drive(i).sync_end(feedback[static_cast<std::size_t>(i)], now_, after);
     auto& brake = brake_until_fault_[static_cast<std::size_t>(i)];
     if (brake && drive(i).fault_active(DriveFault::following_error)) {
       physics_->release_brake(i);  // the blocked joint is freed once the drive has tripped on it

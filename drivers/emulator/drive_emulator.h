@@ -67,8 +67,9 @@ struct EmulatorOptions {
   // Empty or null: the hip follows its source on the plant's own time.
   std::optional<canopen::NodeId> hip_clock_node;
   plant::WarpedHipMotion* hip_clock = nullptr;
-  // After every physics step: the plant's state and the emulator time (for contact telemetry). Capture
-  // a pointer at most, so that std::function does not allocate when it is called.
+  // After every physics step: the plant's state and the bus time of the SYNC it ran on (SYNCs counted x
+  // the period, in lockstep and real time alike, so that the daemon can match the state to its cycle;
+  // for contact telemetry). Capture a pointer at most, so that std::function does not allocate.
   std::function<void(const plant::PlantState&, std::chrono::nanoseconds)> on_step;
 };
 
@@ -147,6 +148,11 @@ class DriveEmulator {
   std::vector<PendingFault> faults_;
   std::optional<hip::ScenarioClock> pending_clock_;  // the hip robot's latest scenario clock, until the SYNC
   std::array<bool, kAxisCount> brake_until_fault_{};
+  // Lockstep: what the drives send after the physics step of a SYNC (an EMCY of a fault the step
+  // found) goes out at the start of the next SYNC, before its TPDOs. Sent at once, it would race the
+  // master's next look at the bus (the exchange waits for TPDOs, not for EMCYs), and the cycle that
+  // sees the EMCY would differ from run to run.
+  FrameList after_step_;
 
   static constexpr std::size_t kInjectionEventCapacity = 32;
   std::array<EmulatorEvent, kInjectionEventCapacity> injection_events_{};

@@ -48,7 +48,7 @@ fs::path run_folder(const fs::path& out) {
   return folders.empty() ? fs::path() : folders.front();
 }
 
-nlohmann::json report_of(const fs::path& folder) { return nlohmann::json::parse(read(folder / "report.json")); }
+nlohmann::json report_of(const fs::path& folder) { return nlohmann::json::parse(read(folder / "summary.json")); }
 
 const nlohmann::json* check(const nlohmann::json& report, const std::string& name) {
   for (const auto& c : report["verdict"]["checks"]) {
@@ -57,12 +57,25 @@ const nlohmann::json* check(const nlohmann::json& report, const std::string& nam
   return nullptr;
 }
 
-// samples.csv without the columns that depend on the host (compute time; the wake-up latency is 0 in
+std::vector<std::string> split(const std::string& line);
+
+// samples.csv without the column that depends on the host (compute time; the wake-up latency is 0 in
 // lockstep anyway): what a deterministic run must repeat exactly.
 std::string deterministic_samples(const fs::path& folder) {
   std::ifstream in(folder / "samples.csv");
-  std::string out;
-  for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
+  std::string header;
+  std::getline(in, header);
+  const std::vector<std::string> names = split(header);
+  const auto compute = static_cast<std::size_t>(std::find(names.begin(), names.end(), "compute_us") - names.begin());
+  EXPECT_LT(compute, names.size());
+  std::string out = header + "\n";
+  for (std::string line; std::getline(in, line);) {
+    const std::vector<std::string> cells = split(line);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (i != compute) out += cells[i] + ",";
+    }
+    out += "\n";
+  }
   return out;
 }
 
@@ -113,7 +126,8 @@ TEST_F(RunCommand, AnAcceptanceRunPassesAndLeavesItsFolder) {
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
   EXPECT_NE(run.out.find(": PASS"), std::string::npos) << run.out;
   const fs::path folder = run_folder(out("a"));
-  for (const char* file : {"report.json", "summary.txt", "samples.csv", "events.log", "scenario.yaml"}) {
+  for (const char* file : {"summary.json", "report.md", "samples.csv", "events.log", "scenario.yaml", "bus.log",
+                           "model_check.csv", "joints.png", "torques.png", "ground_force.png", "latency.png"}) {
     EXPECT_TRUE(fs::exists(folder / file)) << file;
   }
   const nlohmann::json report = report_of(folder);
@@ -183,6 +197,19 @@ TEST_F(RunCommand, TwoLockstepRunsRecordTheSameSamples) {
   const std::string b = deterministic_samples(run_folder(out("b")));
   EXPECT_GT(a.size(), 100000u);
   EXPECT_TRUE(a == b) << "the lockstep runs differ";
+}
+
+// A fault, too, is repeated exactly in lockstep: the same cycle, the same reason, the same samples (the
+// emulated drives' EMCYs of a period go out with the next SYNC's answer, not racing it).
+TEST_F(RunCommand, TwoLockstepRunsWithTheSameFaultStopAlike) {
+  for (const char* name : {"fa", "fb"}) {
+    const CliRun run = legbench("run scenarios/acceptance_gait.yaml --lockstep --cycles 1 --no-dds --quiet "
+                                "--fault knee:over-current@1.0 --out " + shell_quote(out(name).string()));
+    ASSERT_EQ(run.exit_code, 3) << run.err;
+  }
+  EXPECT_EQ(report_of(run_folder(out("fa")))["stop"], report_of(run_folder(out("fb")))["stop"]);
+  EXPECT_TRUE(deterministic_samples(run_folder(out("fa"))) == deterministic_samples(run_folder(out("fb"))))
+      << "the lockstep runs with a fault differ";
 }
 
 TEST_F(RunCommand, AFaultEndsInASafeStopWithTheReasonAndKeepsTheRecording) {

@@ -32,7 +32,8 @@ CycleTiming timing_of(std::uint64_t cycle, std::int64_t latency_ns, std::int64_t
   return timing;
 }
 
-TEST(CycleStats, LockstepRunIsAllZeroes) {
+// Virtual time is never late: no latency, no overrun; the compute time is the host's wall time.
+TEST(CycleStats, LockstepRunHasNoLatencyNorOverruns) {
   LockstepClock clock(2ms);
   CycleStats stats;
   for (int k = 0; k < 100; ++k) stats.record(clock.wait_next_cycle());
@@ -42,7 +43,7 @@ TEST(CycleStats, LockstepRunIsAllZeroes) {
   EXPECT_EQ(summary.cycles, 100U);
   EXPECT_EQ(reader.compute_time().count(), 99U);  // cycle 0 has no predecessor
   EXPECT_EQ(summary.wakeup_latency.max_us, 0.0);
-  EXPECT_EQ(summary.compute_time.p999_us, 0.0);
+  EXPECT_GE(summary.compute_time.p999_us, 0.0);
   EXPECT_EQ(summary.overruns, 0U);
 }
 

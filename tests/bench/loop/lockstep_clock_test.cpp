@@ -38,6 +38,7 @@ TEST(LockstepClock, AdvancesExactlyOnePeriodPerCycle) {
     ASSERT_EQ(timing.latency_ns, 0);
     ASSERT_FALSE(timing.overrun);
     ASSERT_EQ(timing.missed_periods, 0U);
+    ASSERT_GE(timing.previous_compute_ns, 0);  // the host's wall time between the calls
     ASSERT_EQ(loop_clock.now_ns(), timing.deadline_ns);
     ASSERT_EQ(loop_clock.cycle(), k);
   }

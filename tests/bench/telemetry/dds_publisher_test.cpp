@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 #include "bench/telemetry/dds_recorder.h"
 #include "tests/bench/telemetry/telemetry_test_support.h"
@@ -29,9 +30,12 @@ JointStateSample joint_state(std::uint64_t i) {
   JointStateSample s;
   s.run_time_ns = static_cast<std::int64_t>(i) * 2'000'000;  // 500 Hz
   s.wall_time_ns = 1'800'000'000'000'000'000 + static_cast<std::int64_t>(i);
+  s.scenario_time_ns = static_cast<std::int64_t>(i) * 1'999'999 - 7;  // a warped clock: not the run's
+  s.phase = i % 2 == 0 ? "gait" : "rest";
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const double x = static_cast<double>(i) + 0.125 * static_cast<double>(j);
-    s.joints[j] = {x * 1e-3, x * 1e-3 + 1e-6, -x, x * 0.5, x * 0.25, std::ldexp(x, -30)};
+    s.joints[j] = {x * 1e-3, x * 1e-3 + 1e-6, -x, x * 0.5, x * 0.25, std::ldexp(x, -30), -x * 0.01,
+                   static_cast<std::uint16_t>(0x0237 + i + j)};
   }
   return s;
 }
@@ -47,6 +51,18 @@ RunStatusSample run_status(const char* phase, std::uint32_t cycle) {
   s.wakeup_latency = {12.5, 40.0, 80.25, 101.0};
   s.compute_time = {30.0, 45.0, 50.0, 61.5};
   s.overruns = cycle;
+  s.planned_gait_cycles = 1250;
+  return s;
+}
+
+RunInfoSample run_info() {
+  RunInfoSample s;
+  s.bench = "bench-ci";
+  s.scenario = "acceptance_gait";
+  s.set_scenario_yaml("name: acceptance_gait\ncycles: 4\n# a comment, with a comma\n");
+  s.lockstep = true;
+  s.period_s = 0.002;
+  s.legbench_version = "0.9.1";
   return s;
 }
 
@@ -122,12 +138,13 @@ TEST(DdsPublisher, EveryTopicRoundTripsItsValues) {
   ASSERT_TRUE(queue.post(other_event));
   ASSERT_TRUE(queue.post(run_status("gait", 3)));
   ASSERT_TRUE(queue.post(acceptance));
-  EXPECT_EQ(publisher.drain_now(), 6u);  // no writer thread: this thread writes
+  ASSERT_TRUE(queue.post(run_info()));
+  EXPECT_EQ(publisher.drain_now(), 7u);  // no writer thread: this thread writes
 
   ASSERT_TRUE(recorder.wait_until(
       [](const DdsRecorder& r) {
         return r.drive_statuses().size() == 1 && r.contacts().size() == 1 && r.events().size() == 2 &&
-               r.run_statuses().size() == 1 && r.acceptance_results().size() == 1;
+               r.run_statuses().size() == 1 && r.acceptance_results().size() == 1 && r.run_infos().size() == 1;
       },
       kDeliveryTimeout));
   EXPECT_EQ(recorder.drive_statuses()[0].sample, drives);
@@ -137,13 +154,18 @@ TEST(DdsPublisher, EveryTopicRoundTripsItsValues) {
   EXPECT_EQ(recorder.run_statuses()[0].sample, run_status("gait", 3));
   EXPECT_EQ(recorder.acceptance_results()[0].sample, acceptance);
   EXPECT_EQ(recorder.acceptance_results()[0].sample.checks[1].name.view(), "wake-up latency p99");
+  EXPECT_EQ(recorder.run_infos()[0].sample, run_info());
+  EXPECT_FALSE(recorder.run_infos()[0].sample.scenario_yaml_truncated);
+  // Written in this order by one thread: the source timestamps say so across topics.
+  EXPECT_LE(recorder.drive_statuses()[0].source_time_ns, recorder.contacts()[0].source_time_ns);
+  EXPECT_LE(recorder.acceptance_results()[0].source_time_ns, recorder.run_infos()[0].source_time_ns);
   const DdsPublisherStats stats = publisher.stats();
-  EXPECT_EQ(stats.samples_written, 6u);
+  EXPECT_EQ(stats.samples_written, 7u);
   EXPECT_EQ(stats.written[topic_index(Topic::event)], 2u);
   EXPECT_EQ(stats.write_errors, 0u);
 }
 
-TEST(DdsPublisher, LateJoinerGetsTheLatestRunStatusTheEventsAndTheAcceptanceResult) {
+TEST(DdsPublisher, LateJoinerGetsTheLatestRunStatusTheEventsTheAcceptanceResultAndTheRunInfo) {
   // Given a publisher that has written three RunStatus, two Events and an AcceptanceResult, with no
   // reader anywhere
   const std::uint32_t domain = unique_domain();
@@ -166,12 +188,14 @@ TEST(DdsPublisher, LateJoinerGetsTheLatestRunStatusTheEventsAndTheAcceptanceResu
   acceptance.passed = true;
   acceptance.add({"cycles completed", 10, 10, true});
   ASSERT_TRUE(queue.post(acceptance));
-  ASSERT_EQ(publisher.drain_now(), 6u);
+  ASSERT_TRUE(queue.post(run_info()));
+  ASSERT_EQ(publisher.drain_now(), 7u);
   // When a recorder joins afterwards
   DdsRecorder recorder({.domain_id = domain, .run_id = run});
   ASSERT_TRUE(recorder.wait_until(
       [](const DdsRecorder& r) {
-        return !r.run_statuses().empty() && r.events().size() >= 2 && !r.acceptance_results().empty();
+        return !r.run_statuses().empty() && r.events().size() >= 2 && !r.acceptance_results().empty() &&
+               !r.run_infos().empty();
       },
       kDeliveryTimeout))
       << recorder.run_statuses().size() << " RunStatus, " << recorder.events().size() << " Events, "
@@ -185,6 +209,9 @@ TEST(DdsPublisher, LateJoinerGetsTheLatestRunStatusTheEventsAndTheAcceptanceResu
   ASSERT_EQ(recorder.acceptance_results().size(), 1u);
   EXPECT_EQ(recorder.acceptance_results()[0].sample, acceptance);
   EXPECT_EQ(recorder.acceptance_results()[0].run_id, run);
+  // and the RunInfo: a recorder that starts late can still judge the run
+  ASSERT_EQ(recorder.run_infos().size(), 1u);
+  EXPECT_EQ(recorder.run_infos()[0].sample, run_info());
 }
 
 TEST(DdsPublisher, LateJoinerGetsNoStreamHistory) {
@@ -264,14 +291,23 @@ TEST(DdsPublisher, RunIdTiesEachRunsSamplesTogether) {
 
 TEST(DdsPublisher, SummaryNamesEveryTopicAndTheLosses) {
   DdsPublisherStats stats;
-  stats.written = {5000, 4999, 4998, 2, 12, 1};
-  stats.samples_written = 15012;
+  stats.written = {5000, 4999, 4998, 2, 12, 1, 1};
+  stats.samples_written = 15013;
   stats.queue.loop_overflows = 3;
   stats.write_errors = 1;
   stats.last_write_error = -10;  // DDS_RETCODE_TIMEOUT
   EXPECT_EQ(summary("r1", stats),
-            "telemetry run r1: 15012 samples written (JointState 5000, DriveStatus 4999, Contact 4998, Event 2, "
-            "RunStatus 12, AcceptanceResult 1), 3 ring overflows, 1 write errors (last: Timeout)");
+            "telemetry run r1: 15013 samples written (JointState 5000, DriveStatus 4999, Contact 4998, Event 2, "
+            "RunStatus 12, AcceptanceResult 1, RunInfo 1), 3 ring overflows, 1 write errors (last: Timeout)");
+}
+
+TEST(DdsPublisher, AScenarioLongerThanRunInfoHoldsIsCutAndSaysSo) {
+  RunInfoSample info;
+  info.set_scenario_yaml(std::string(kMaxScenarioYamlBytes + 10, '#'));
+  EXPECT_TRUE(info.scenario_yaml_truncated);
+  EXPECT_EQ(info.scenario_yaml.view().size(), kMaxScenarioYamlBytes);
+  info.set_scenario_yaml("name: short\n");
+  EXPECT_FALSE(info.scenario_yaml_truncated);
 }
 
 TEST(DdsPublisher, AnEmptyRunIdIsRefused) {

@@ -1,0 +1,174 @@
+// `legbench check DIR`: judges a recorded run again — a DDS recording of `legbench record` or a run
+// folder of `legbench run` — from its samples.csv, events.log and scenario.yaml, with the daemon's own
+// statistics and acceptance code (bench/run/judge_recording.h, acceptance.h), and compares the result
+// with the daemon's verdict check by check.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "bench/commands/command.h"
+#include "bench/commands/recorded_run.h"
+#include "bench/config/bench_config.h"
+#include "bench/config/config_error.h"
+#include "bench/config/scenario.h"
+#include "bench/run/acceptance.h"
+#include "bench/run/events_log.h"
+#include "bench/run/judge_recording.h"
+#include "bench/run/samples_table.h"
+
+namespace legbench::commands {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Only `legbench check` answers this, so it is not among the shared exit codes of command.h.
+constexpr int kExitDisagreesWithDaemon = 4;
+
+// Two measurements agree when they differ by at most this: samples.csv holds 9 significant digits
+// (the daemon judged the unrounded values) and the scenario time 1 us.
+constexpr double kRelativeTolerance = 1e-5;
+constexpr double kAbsoluteTolerance = 1e-6;
+
+struct CheckOptions {
+  std::string dir;
+  std::string config;
+};
+
+bool same_measurement(double a, double b) {
+  if (a == b) return true;  // also both infinite
+  if (std::isnan(a) && std::isnan(b)) return true;
+  return std::abs(a - b) <= kAbsoluteTolerance + kRelativeTolerance * std::max(std::abs(a), std::abs(b));
+}
+
+// Where this check and the daemon's verdict differ, one sentence each.
+std::vector<std::string> differences(const bench::AcceptanceVerdict& here, const DaemonVerdict& daemon) {
+  std::vector<std::string> out;
+  for (const bench::AcceptanceCheck& mine : here.checks) {
+    const auto theirs = std::find_if(daemon.checks.begin(), daemon.checks.end(),
+                                     [&](const DaemonCheck& c) { return c.name == mine.name; });
+    if (theirs == daemon.checks.end()) {
+      out.push_back(mine.name + ": judged here, not by the daemon");
+      continue;
+    }
+    if (theirs->passed != mine.passed) {
+      out.push_back(fmt::format("{}: {} here, {} by the daemon (measured {:.9g} here, {:.9g} by the daemon)", mine.name,
+                                mine.passed ? "ok" : "FAILED", theirs->passed ? "ok" : "FAILED", mine.measured,
+                                theirs->measured));
+    } else if (!same_measurement(mine.measured, theirs->measured)) {
+      out.push_back(fmt::format("{}: measured {:.9g} {} here, {:.9g} by the daemon", mine.name, mine.measured, mine.unit,
+                                theirs->measured));
+    }
+    if (!same_measurement(mine.limit, theirs->limit)) {
+      out.push_back(fmt::format("{}: limit {:.9g} here, {:.9g} by the daemon (another scenario?)", mine.name, mine.limit,
+                                theirs->limit));
+    }
+  }
+  for (const DaemonCheck& theirs : daemon.checks) {
+    const bool judged_here = std::any_of(here.checks.begin(), here.checks.end(),
+                                         [&](const bench::AcceptanceCheck& c) { return c.name == theirs.name; });
+    if (!judged_here) out.push_back(theirs.name + ": judged by the daemon, not here");
+  }
+  if (here.passed != daemon.passed) {
+    out.push_back(fmt::format("verdict: {} here, {} by the daemon", here.passed ? "PASS" : "FAIL",
+                              daemon.passed ? "PASS" : "FAIL"));
+  }
+  return out;
+}
+
+int run_check(const CheckOptions& options) {
+  const RecordedRun run = load_recorded_run(options.dir);
+  const config::Scenario scenario = config::load_scenario(run.scenario_yaml);
+  // The drive data (nominal currents, the trains the model check predicts through): the daemon's, which
+  // is the built-in set unless the run had a bench file.
+  const config::BenchConfig bench =
+      options.config.empty() ? config::default_bench_config() : config::load_bench_config(options.config);
+  const bench::SamplesTable samples = bench::SamplesTable::read_csv(run.samples_csv);
+  const std::vector<bench::LoggedEvent> events = bench::read_events_log(run.events_log);
+
+  bench::RunStatistics statistics;
+  const std::optional<double> safe_stop_s = bench::safe_stop_time_s(events);
+  bench::ModelCheckResult model;
+  try {
+    bench::recount_loop_statistics(statistics, samples, safe_stop_s);
+    model = bench::judge_recording(statistics, samples, scenario, bench.drives);
+  } catch (const std::out_of_range& error) {
+    throw config::ConfigError(run.samples_csv.string() + ": " + error.what());
+  }
+  statistics.faults = bench::count_faults(events);
+  statistics.overruns = run.overruns;
+  statistics.wakeup_latency_p999_s = run.wakeup_latency_p999_us * 1e-6;
+  statistics.telemetry_loss = run.telemetry_loss;
+  const bench::RunFacts facts{.planned_gait_cycles = run.planned_gait_cycles,
+                              .safe_stopped = run.safe_stopped.value_or(safe_stop_s.has_value()),
+                              .real_time = !run.lockstep};
+  const bench::AcceptanceVerdict verdict = bench::evaluate_acceptance(scenario.acceptance, statistics, facts);
+
+  const bool recording = run.kind == RecordedRunKind::dds_recording;
+  std::printf("Check of %s (%s %s): %s\n", run.run_id.c_str(), recording ? "DDS recording" : "run folder",
+              run.dir.string().c_str(), verdict.passed ? "PASS" : "FAIL");
+  std::printf("  scenario %s, %s, %zu rows, %zu events, model check over %zu rows\n", scenario.name.c_str(),
+              run.lockstep ? "lockstep" : "real time", samples.rows(), events.size(), model.samples);
+  if (safe_stop_s) std::printf("  SAFE STOP at %.6f s (the supervisor's event)\n", *safe_stop_s);
+  for (const std::string& note : run.notes) std::printf("  note: %s\n", note.c_str());
+  std::printf("\nChecks\n");
+  for (const bench::AcceptanceCheck& c : verdict.checks) {
+    // The daemon's summary's layout (bench/run/run_report.cpp, summary_text).
+    std::printf("  %-34s %12.6g %-8s limit %-10.6g %s\n", c.name.c_str(), c.measured, c.unit.c_str(), c.limit,
+                c.passed ? "ok" : "FAILED");
+  }
+  const std::vector<std::string> found = differences(verdict, run.daemon);
+  std::printf("\n");
+  if (found.empty()) {
+    std::printf("agrees with the daemon (%zu checks, verdict %s, %s)\n", verdict.checks.size(),
+                run.daemon.passed ? "PASS" : "FAIL", run.daemon.file.string().c_str());
+  } else {
+    std::printf("DISAGREES with the daemon (%s):\n", run.daemon.file.string().c_str());
+    for (const std::string& difference : found) std::printf("  %s\n", difference.c_str());
+  }
+  std::fflush(stdout);
+  if (!found.empty()) return kExitDisagreesWithDaemon;
+  return verdict.passed ? kExitOk : kExitAcceptanceFailed;
+}
+
+}  // namespace
+
+void register_check_command(CLI::App& app, CommandContext& context) {
+  auto options = std::make_shared<CheckOptions>();
+  CLI::App* check = app.add_subcommand(
+      "check", "Judge a recorded run again, independently of the daemon, and compare with the daemon's verdict: a DDS "
+               "recording (`legbench record`) or a run folder (`legbench run`).");
+  check->add_option("dir", options->dir, "The run's folder: RECORDING_DIR/RUN_ID/ or a run folder of `legbench run`")
+      ->required()
+      ->type_name("DIR");
+  check->add_option("--config", options->config,
+                    "The bench file the run was made with (its drive data); default: the built-in drives, as the "
+                    "daemon without --config")
+      ->type_name("BENCH.yaml");
+  check->footer(
+      "Examples:\n"
+      "  legbench check recordings/acceptance_gait-20261214T030000Z-4242\n"
+      "      a DDS recording: the rows, the events, the daemon's verdict (acceptance.json)\n"
+      "  legbench check runs/20261214T030000Z-acceptance_gait\n"
+      "      the daemon's own run folder (its report's verdict)\n"
+      "\n"
+      "From samples.csv, events.log and scenario.yaml it counts what the daemon's loop counts (following error\n"
+      "over the gait, current, gait cycles, faults) and computes what the daemon computes from its recording\n"
+      "(motor duty, stance force, the model check); overruns, wake-up latency and the plan come from the last\n"
+      "RunStatus (a recording) or the report (a run folder), telemetry loss from the seq gaps the recorder saw\n"
+      "(a recording) or the report's count. Then the verdict, and check by check: the same pass/fail and the\n"
+      "measured value within 1e-5 (relative) + 1e-6.\n"
+      "Exit status: 0 the run passes and the daemon agrees; 1 the run fails and the daemon agrees; 2 bad\n"
+      "input (a missing or malformed file, named); 4 the check disagrees with the daemon (the differences listed).");
+  check->callback([options, &context] { context.exit_code = run_check(*options); });
+}
+
+}  // namespace legbench::commands

@@ -94,6 +94,7 @@ std::vector<SamplesColumn> samples_columns(const std::string& header) {
     if (name == "phase") column.field = SamplesField::phase;
     if (name == "scenario_time_s") column.field = SamplesField::scenario_time;
     if (name == "contact_known") column.field = SamplesField::contact_known;
+    if (name == "measurement_age_cycles") column.field = SamplesField::measurement_age;
     if (name == "wakeup_latency_us" || name == "compute_us") column.field = SamplesField::loop_timing;
     for (std::size_t axis = 0; axis < kAxes.size(); ++axis) {
       if (name == "heel_force_" + std::string(kAxes[axis]) + "_N") column = {SamplesField::heel_force, axis, name};
@@ -262,6 +263,9 @@ void RunRecording::write_row(const PendingRow& row) {
         break;
       case SamplesField::run_time: std::snprintf(cell, sizeof cell, "%.6f", static_cast<double>(s.run_time_ns) * 1e-9); break;
       case SamplesField::phase: std::snprintf(cell, sizeof cell, "%s", s.phase.c_str()); break;
+      case SamplesField::measurement_age:
+        std::snprintf(cell, sizeof cell, "%u", static_cast<unsigned>(s.measurement_age_cycles));
+        break;
       case SamplesField::scenario_time:
         std::snprintf(cell, sizeof cell, "%.6f", static_cast<double>(s.scenario_time_ns) * 1e-9);
         break;

@@ -475,6 +475,7 @@ void BenchLoop::push_telemetry(std::int64_t run_time_ns) {
   joints.wall_time_ns = wall_clock_ns();
   joints.scenario_time_ns = std::llround(warp_now_.tau_s * 1e9);
   joints.phase = to_string(current_);
+  joints.measurement_age_cycles = static_cast<std::uint16_t>(std::min(measurement_age_, 0xFFFF));
   for (int j = 0; j < kJointCount; ++j) {
     const master::Cia402Drive& drive = *parts_.drives[j];
     telemetry::JointValues& v = joints.joints[j];

@@ -46,6 +46,7 @@ void to_msg(const JointStateSample& in, const char* run_id, std::uint64_t seq, l
   }
   out.scenario_time_ns = in.scenario_time_ns;
   out.phase = writable(in.phase.c_str());
+  out.measurement_age_cycles = in.measurement_age_cycles;
 }
 
 void to_msg(const DriveStatusSample& in, const char* run_id, legbench_msg_DriveStatus& out) {
@@ -120,6 +121,7 @@ JointStateSample from_msg(const legbench_msg_JointState& in) {
   out.wall_time_ns = in.wall_time_ns;
   out.scenario_time_ns = in.scenario_time_ns;
   out.phase.assign(text_of(in.phase));
+  out.measurement_age_cycles = in.measurement_age_cycles;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const legbench_msg_JointSample& v = in.joints[j];
     out.joints[j] = {v.target_position_rad, v.actual_position_rad, v.actual_velocity_radps, v.commanded_torque_Nm,

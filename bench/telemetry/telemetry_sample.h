@@ -63,6 +63,7 @@ struct JointStateSample {
   std::int64_t wall_time_ns = 0;  // CLOCK_REALTIME when the sample was taken
   std::int64_t scenario_time_ns = 0;  // the hip robot's scenario time at this cycle (the warped clock)
   FixedText<12> phase;            // the run's phase (bench/run/run_phase.h names)
+  std::uint16_t measurement_age_cycles = 0;  // as samples.csv's column (bench/run/run_recorder.h)
   std::array<JointValues, kJointCount> joints{};
   friend bool operator==(const JointStateSample&, const JointStateSample&) = default;
 };

@@ -216,6 +216,7 @@ TEST_F(RecordCheck, ARecordedRunIsTheDaemonsRowForRowAndCheckAgreesWithTheDaemon
   EXPECT_NE(std::find(not_on_dds.begin(), not_on_dds.end(), "wakeup_latency_us"), not_on_dds.end());
   EXPECT_NE(std::find(not_on_dds.begin(), not_on_dds.end(), "compute_us"), not_on_dds.end());
   EXPECT_EQ(std::find(not_on_dds.begin(), not_on_dds.end(), "knee_current_A"), not_on_dds.end());
+  EXPECT_EQ(std::find(not_on_dds.begin(), not_on_dds.end(), "measurement_age_cycles"), not_on_dds.end());
   const auto compared = [&](const std::string& name) {
     return name != "scenario_time_s" && std::find(not_on_dds.begin(), not_on_dds.end(), name) == not_on_dds.end();
   };

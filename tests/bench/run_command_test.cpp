@@ -33,12 +33,7 @@ using legbench::test::CliRun;
 using legbench::test::run_legbench;
 using legbench::test::shell_quote;
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using legbench::test::read_file;
 
 // The one run folder under `out`.
 fs::path run_folder(const fs::path& out) {
@@ -48,7 +43,7 @@ fs::path run_folder(const fs::path& out) {
   return folders.empty() ? fs::path() : folders.front();
 }
 
-nlohmann::json report_of(const fs::path& folder) { return nlohmann::json::parse(read(folder / "summary.json")); }
+nlohmann::json report_of(const fs::path& folder) { return nlohmann::json::parse(read_file(folder / "summary.json")); }
 
 const nlohmann::json* check(const nlohmann::json& report, const std::string& name) {
   for (const auto& c : report["verdict"]["checks"]) {
@@ -143,7 +138,7 @@ TEST_F(RunCommand, AnAcceptanceRunPassesAndLeavesItsFolder) {
   EXPECT_LT((*knee)["measured"].get<double>(), 0.5);
   EXPECT_EQ(report["recording"]["lost"], 0);
   // One row per cycle, every cycle of the run.
-  const std::string samples = read(folder / "samples.csv");
+  const std::string samples = read_file(folder / "samples.csv");
   EXPECT_EQ(static_cast<std::uint64_t>(std::count(samples.begin(), samples.end(), '\n')),
             report["cycles"].get<std::uint64_t>() + 1);
 }
@@ -172,7 +167,7 @@ TEST_F(RunCommand, AnEmulatedLegUnlikeItsModelFailsTheModelCheckWhileItTracks) {
 // Limits tighter than the run can meet: exit 1 (the run completed and failed a check), the check named.
 TEST_F(RunCommand, TightLimitsFailTheRunWithTheCheckNamed) {
   const fs::path scenario = out("tight.yaml");
-  std::string text = read(fs::path(LEGBENCH_SOURCE_DIR) / "scenarios/acceptance_gait.yaml");
+  std::string text = read_file(fs::path(LEGBENCH_SOURCE_DIR) / "scenarios/acceptance_gait.yaml");
   const std::size_t at = text.find("following_error_max_deg:");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, text.find('\n', at) - at, "following_error_max_deg: {knee: 0.001, ankle_pf: 0.5, ankle_ie: 0.25}");
@@ -223,7 +218,7 @@ TEST_F(RunCommand, AFaultEndsInASafeStopWithTheReasonAndKeepsTheRecording) {
   const std::string reason = report["stop"]["reason"];
   EXPECT_TRUE(reason == "drive_emcy" || reason == "drive_fault") << reason;
   EXPECT_NE(report["stop"]["detail"].get<std::string>().find("knee"), std::string::npos);
-  EXPECT_NE(read(folder / "events.log").find("8611"), std::string::npos);
+  EXPECT_NE(read_file(folder / "events.log").find("8611"), std::string::npos);
   // The drives are off at the end: the last recorded statusword of each reads Switch on disabled or Fault.
   const std::vector<std::string> last = last_row(folder);
   for (const char* joint : {"knee", "ankle_pf", "ankle_ie"}) {
@@ -248,7 +243,7 @@ TEST_F(RunCommand, SigtermStopsTheRunSafelyAndTheReportSaysSo) {
   const fs::path folder = run_folder(out("s"));
   const nlohmann::json report = report_of(folder);
   EXPECT_EQ(report["stop"]["reason"], "operator_stop");
-  const std::string samples = read(folder / "samples.csv");
+  const std::string samples = read_file(folder / "samples.csv");
   EXPECT_EQ(static_cast<std::uint64_t>(std::count(samples.begin(), samples.end(), '\n')),
             report["cycles"].get<std::uint64_t>() + 1);
 }

@@ -15,12 +15,7 @@ namespace {
 
 using namespace legbench::bench;
 
-std::string read(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using legbench::test::read_file;
 
 TEST(RunReport, JsonAndSummaryCarryTheVerdictChecksAndStop) {
   const legbench::test::TestDirectory dir("legbench_report_");
@@ -37,7 +32,7 @@ TEST(RunReport, JsonAndSummaryCarryTheVerdictChecksAndStop) {
   s.verdict.checks = {{"completed", 0.0, 1.0, "fraction", false}, {"following_error_knee", 3.5, 0.5, "deg", false}};
   s.figures = {{"joints.png", "Joint angles"}};
   write_run_report(dir.dir(), s);
-  const nlohmann::json report = nlohmann::json::parse(read(dir.dir() / "summary.json"));
+  const nlohmann::json report = nlohmann::json::parse(read_file(dir.dir() / "summary.json"));
   EXPECT_EQ(report["run_id"], s.run_id);
   EXPECT_EQ(report["mode"], "lockstep");
   EXPECT_EQ(report["verdict"]["passed"], false);
@@ -49,7 +44,7 @@ TEST(RunReport, JsonAndSummaryCarryTheVerdictChecksAndStop) {
   EXPECT_EQ(report["versions"]["cyclonedds"], "0.10.2");
   EXPECT_EQ(report["bench_config"]["sync_period_ms"], 2);
   EXPECT_EQ(report["figures"][0]["file"], "joints.png");
-  const std::string markdown = read(dir.dir() / "report.md");
+  const std::string markdown = read_file(dir.dir() / "report.md");
   EXPECT_EQ(markdown.rfind("# Run acceptance_gait-20261214T031500Z-42: FAIL\n", 0), 0u) << markdown;
   EXPECT_NE(markdown.find("| following_error_knee | 3.5 | 0.5 | deg | **FAILED** |"), std::string::npos) << markdown;
   EXPECT_NE(markdown.find("![Joint angles](joints.png)"), std::string::npos) << markdown;
@@ -65,7 +60,7 @@ TEST(RunReport, ACompletedRunHasNoStop) {
   RunSummary s;
   s.verdict.passed = true;
   write_run_report(dir.dir(), s);
-  EXPECT_TRUE(nlohmann::json::parse(read(dir.dir() / "summary.json"))["stop"].is_null());
+  EXPECT_TRUE(nlohmann::json::parse(read_file(dir.dir() / "summary.json"))["stop"].is_null());
   EXPECT_THROW(write_run_report("/nonexistent/legbench", s), std::runtime_error);
 }
 

@@ -81,7 +81,7 @@ struct RunOptions {
 // that dies cannot leave a leg enabled on its last target.
 constexpr std::uint16_t kRpdoWatchdog_ms = 50;
 constexpr auto kMasterHeartbeatConsumer = std::chrono::milliseconds(300);
-constexpr auto kLockstepHeartbeatConsumer = std::chrono::milliseconds(5000);
+constexpr auto kLockstepHeartbeatConsumer = std::chrono::milliseconds(1000);
 constexpr std::size_t kContactFeedCapacity = 1024;
 
 std::string utc_stamp(std::time_t t, const char* format) {
@@ -209,11 +209,11 @@ master::MasterConfig master_config(const config::BenchConfig& bench, bool lockst
     master::NodeConfig node;
     node.node = *canopen::NodeId::from(static_cast<unsigned>(bench.nodes[j]));
     node.master_heartbeat_consumer_time = kMasterHeartbeatConsumer;
-    // Lockstep: the drives' heartbeats are watched on virtual time with a longer window. Under CPU
-    // contention (a loaded CI machine) a lockstep run was seen to miss them for 300 ms and once for 1 s
-    // of virtual time (root cause open: the emulated drives' heartbeat schedule depends on how their
-    // thread batches the frames it reads, see the issue note); a silent drive is caught by the
-    // exchange's own wait and the missing-TPDO check long before.
+    // Lockstep: the drives' heartbeats are watched on virtual time with a 1 s window. They used to slip
+    // under CPU contention (the emulator looked at its timers only after draining a batch of frames,
+    // which could hold several SYNCs); since it looks after every frame they come every 50 SYNCs, and
+    // the longer window is margin only. A silent drive is caught by the exchange's own wait and the
+    // missing-TPDO check long before.
     if (lockstep) node.heartbeat_consumer_time = kLockstepHeartbeatConsumer;
     node.pdos = master::cyclic_pdos_for(cia402::Mode::cyclic_sync_position);
     node.pdos.rpdo1_event_timer_ms = kRpdoWatchdog_ms;

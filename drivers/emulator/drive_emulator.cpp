@@ -243,7 +243,11 @@ void DriveEmulator::on_frame(const can::CanFrame& frame, nanoseconds now, FrameS
 void DriveEmulator::on_time(nanoseconds now, FrameSink& out) {
   now_ = effective_now(now);
   apply_due_faults();
-  for (auto& d : drives_) d->on_time(now_, out);
+  // Lockstep: an EMCY of a timer's finding (a consumer's timeout) waits for the next SYNC, as those of
+  // the physics do (after_step_).
+  EmcyHolder holding_emcys(out, after_step_);
+  FrameSink& sink = options_.lockstep ? static_cast<FrameSink&>(holding_emcys) : out;
+  for (auto& d : drives_) d->on_time(now_, sink);
 }
 
 std::optional<nanoseconds> DriveEmulator::next_deadline() const {

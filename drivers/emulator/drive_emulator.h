@@ -148,8 +148,8 @@ class DriveEmulator {
   std::vector<PendingFault> faults_;
   std::optional<hip::ScenarioClock> pending_clock_;  // the hip robot's latest scenario clock, until the SYNC
   std::array<bool, kAxisCount> brake_until_fault_{};
-  // Lockstep: what the drives send after the physics step of a SYNC (an EMCY of a fault the step
-  // found) goes out at the start of the next SYNC, before its TPDOs. Sent at once, it would race the
+  // Lockstep: the EMCYs the drives send after the physics step of a SYNC or from a timer (a fault the
+  // step found, a heartbeat consumer's timeout) go out at the start of the next SYNC, before its TPDOs. Sent at once, it would race the
   // master's next look at the bus (the exchange waits for TPDOs, not for EMCYs), and the cycle that
   // sees the EMCY would differ from run to run.
   FrameList after_step_;

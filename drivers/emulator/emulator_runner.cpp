@@ -218,6 +218,11 @@ void EmulatorRunner::run(std::stop_token stop) {
         }
         ++frames_received_;
         emulator_.on_frame(frame, lockstep ? nanoseconds::zero() : steady_now(), sink);
+        // Lockstep: virtual time moves with each SYNC, so what is due (heartbeats, the consumers'
+        // checks, timed faults) is looked at after every frame. Only after a drained batch, a fast
+        // master's next SYNCs (sent as soon as this SYNC's TPDOs are out) would be taken first, and the
+        // heartbeats would slip by as many periods as the thread happened to read: run-dependent.
+        if (lockstep) emulator_.on_time(nanoseconds::zero(), sink);
         if (out.size() > FrameList::kCapacity / 2) flush();
       }
     }

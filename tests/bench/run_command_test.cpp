@@ -196,15 +196,22 @@ TEST_F(RunCommand, TwoLockstepRunsRecordTheSameSamples) {
 
 // A fault, too, is repeated exactly in lockstep: the same cycle, the same reason, the same samples (the
 // emulated drives' EMCYs of a period go out with the next SYNC's answer, not racing it).
+// The heartbeat-loss fault is found by a timer (the drive's consumer of the master's heartbeat), the
+// over-current one by the physics: both paths.
 TEST_F(RunCommand, TwoLockstepRunsWithTheSameFaultStopAlike) {
-  for (const char* name : {"fa", "fb"}) {
-    const CliRun run = legbench("run scenarios/acceptance_gait.yaml --lockstep --cycles 1 --no-dds --quiet "
-                                "--fault knee:over-current@1.0 --out " + shell_quote(out(name).string()));
-    ASSERT_EQ(run.exit_code, 3) << run.err;
+  for (const char* fault_spec : {"knee:over-current@1.0", "ankle_pf:heartbeat-loss@1.0"}) {
+    const std::string fault = fault_spec;
+    const std::string tag = fault.substr(0, fault.find(':'));
+    for (const std::string& name : {tag + "_a", tag + "_b"}) {
+      const CliRun run = legbench("run scenarios/acceptance_gait.yaml --lockstep --cycles 1 --no-dds --quiet --fault " +
+                                  fault + " --out " + shell_quote(out(name).string()));
+      ASSERT_EQ(run.exit_code, 3) << run.err;
+    }
+    const fs::path a = run_folder(out(tag + "_a"));
+    const fs::path b = run_folder(out(tag + "_b"));
+    EXPECT_EQ(report_of(a)["stop"], report_of(b)["stop"]) << fault;
+    EXPECT_TRUE(deterministic_samples(a) == deterministic_samples(b)) << "the lockstep runs with " << fault << " differ";
   }
-  EXPECT_EQ(report_of(run_folder(out("fa")))["stop"], report_of(run_folder(out("fb")))["stop"]);
-  EXPECT_TRUE(deterministic_samples(run_folder(out("fa"))) == deterministic_samples(run_folder(out("fb"))))
-      << "the lockstep runs with a fault differ";
 }
 
 TEST_F(RunCommand, AFaultEndsInASafeStopWithTheReasonAndKeepsTheRecording) {

@@ -4,7 +4,6 @@
 
 #include <unistd.h>
 
-#include <csignal>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>

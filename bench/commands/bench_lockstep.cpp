@@ -37,8 +37,6 @@ constexpr auto kProgressTick = 500ms;
 // The run report (bench/run/run_report.h).
 constexpr const char* kReportNames[] = {"summary.json"};
 constexpr std::size_t kStderrTailLines = 20;
-constexpr const char* kSamplesFile = "samples.csv";
-constexpr const char* kComputeColumn = "compute_us";
 constexpr double kNanosecondsPerMicrosecond = 1000.0;
 
 std::string read_text(const fs::path& path) {
@@ -84,45 +82,8 @@ struct ComputeTime {
   std::string source;
 };
 
-// The cell of a CSV line (no quoting: the recorder writes none) in column `index`; "" past the end.
-std::string csv_cell(const std::string& line, std::size_t index) {
-  std::size_t start = 0;
-  for (std::size_t i = 0; i < index; ++i) {
-    start = line.find(',', start);
-    if (start == std::string::npos) return {};
-    ++start;
-  }
-  return line.substr(start, line.find(',', start) - start);
-}
-
-// The compute_us column of the run's samples.csv (one row per cycle: from the cycle's start to the
-// end of its SYNC exchange, which in lockstep includes the emulated drives' answer), through the
-// loop's own histogram; nullopt when the file or the column is missing.
-std::optional<loop::LatencySummary> compute_time_from_samples(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  if (!std::getline(in, line)) return std::nullopt;
-  std::optional<std::size_t> column;
-  std::size_t index = 0;
-  std::istringstream header(line);
-  for (std::string name; std::getline(header, name, ','); ++index) {
-    if (name == kComputeColumn) column = index;
-  }
-  if (!column) return std::nullopt;
-  const auto histogram = std::make_unique<loop::LatencySnapshot>();  // 28 KiB: not on the stack
-  while (std::getline(in, line)) {
-    const std::string cell = csv_cell(line, *column);
-    char* end = nullptr;
-    const double compute_us = std::strtod(cell.c_str(), &end);
-    if (end != cell.c_str()) histogram->record(std::llround(compute_us * kNanosecondsPerMicrosecond));
-  }
-  if (histogram->count() == 0) return std::nullopt;
-  return loop::summarize(*histogram);
-}
-
-// The report's loop.compute_time; but the lockstep clock measures no compute time (virtual time
-// does not pass while the loop computes) and the report then holds zeros, so the recording's
-// per-cycle wall-clock column is taken instead.
+// The report's loop.compute_time: in lockstep the host's wall time per cycle, the exchange with the
+// emulated drives included (bench/loop/lockstep_clock.h).
 ComputeTime compute_time_of(const nlohmann::json& report, const fs::path& report_path) {
   const std::string compute = "/loop/compute_time/";
   ComputeTime time;
@@ -131,13 +92,6 @@ ComputeTime compute_time_of(const nlohmann::json& report, const fs::path& report
   time.figures.p999_us = number_at(report, compute + "p999_us", report_path);
   time.figures.max_us = number_at(report, compute + "max_us", report_path);
   time.source = report_path.filename().string() + " loop.compute_time";
-  if (time.figures.max_us > 0) return time;
-  if (const auto from_samples = compute_time_from_samples(report_path.parent_path() / kSamplesFile)) {
-    time.figures = *from_samples;
-    time.source = std::string(kSamplesFile) + " " + kComputeColumn +
-                  " (the report has none in lockstep): from the cycle's start to the end of its SYNC exchange, "
-                  "the emulated drives' answer included";
-  }
   return time;
 }
 

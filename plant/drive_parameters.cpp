@@ -26,6 +26,10 @@ double linkage_ratio(const LinkageParameters& linkage) {
 
 double total_ratio(const DriveParameters& drive) { return drive.gearhead.ratio * linkage_ratio(drive.linkage); }
 
+double output_current_limit_A(const DriveParameters& drive) {
+  return drive.output_current_limit_A > 0.0 ? drive.output_current_limit_A : 2.0 * drive.motor.nominal_current_A;
+}
+
 double total_efficiency(const DriveParameters& drive) {
   return drive.gearhead.efficiency * drive.linkage.efficiency;
 }

@@ -69,7 +69,15 @@ struct DriveParameters {
   GearheadParameters gearhead;
   LinkageParameters linkage;
   EncoderParameters encoder;
+  // The servo amplifier's output current limit (EPOS4: 3001h:02): the most current it ever drives. The
+  // motor's short peaks need more than its nominal (continuous) current; the drive's thermal protection
+  // and the bench's duty check keep the average within the nominal. 0 = twice the nominal current.
+  double output_current_limit_A = 0.0;
 };
+
+// The output current limit in force: drive.output_current_limit_A, or twice the nominal current when
+// it is 0 (the EPOS4's factory setting).
+double output_current_limit_A(const DriveParameters& drive);
 
 // In joint order (knee, ankle_pf, ankle_ie).
 using DriveSet = std::array<DriveParameters, kJointCount>;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bench/config/yaml_location.h"
+#include "plant/number_text.h"
 
 namespace legbench::config {
 
@@ -172,12 +173,20 @@ DriveSet parse_drive_data(const std::string& yaml_text, const std::string& displ
   for (int i = 0; i < plant::kJointCount; ++i) {
     const char* joint = plant::kJointNames[i];
     const YamlMap d(display_name, drives.require(joint, "every joint needs a drive"), drives.path(joint),
-                    {"motor", "gearhead", "linkage", "encoder"});
+                    {"motor", "gearhead", "linkage", "encoder", "output_current_limit_A"});
     out[i].joint = joint;
     out[i].motor = pick(d, "motor", motors, "motor");
     out[i].gearhead = pick(d, "gearhead", gearheads, "gearhead");
     out[i].linkage = pick(d, "linkage", linkages, "linkage");
     out[i].encoder = pick(d, "encoder", encoders, "encoder");
+    if (d.has("output_current_limit_A")) {
+      out[i].output_current_limit_A = positive(d, "output_current_limit_A");
+      if (out[i].output_current_limit_A < out[i].motor.nominal_current_A) {
+        d.fail("output_current_limit_A", "must not be below the motor's nominal current (" +
+                                             d.get("output_current_limit_A").Scalar() + " A < " +
+                                             plant::number_text(out[i].motor.nominal_current_A) + " A)");
+      }
+    }
   }
   return out;
 }

@@ -49,7 +49,7 @@ AxisConfig make_axis_config(const plant::DriveParameters& drive, double joint_lo
   }
   AxisConfig config;
   config.units = cia402::make_drive_units(drive);
-  config.motor = make_motor_config(drive.motor, thermal);
+  config.motor = make_motor_config(drive.motor, thermal, plant::output_current_limit_A(drive));
   config.gear = make_gear_train_config(drive);
   config.max_motor_speed_radps = plant::drive_speed_limit_radps(drive);
   if (!(config.max_motor_speed_radps > 0.0)) {

@@ -124,7 +124,8 @@ double WindingThermalModel::steady_winding_C(double power_W) const {
 
 // --- Motor ---
 
-MotorConfig make_motor_config(const plant::MotorParameters& motor, const MotorThermalData& thermal) {
+MotorConfig make_motor_config(const plant::MotorParameters& motor, const MotorThermalData& thermal,
+                              double output_current_limit_A) {
   const std::string name = motor_name(motor);
   require_positive(name.c_str(), "torque_constant", motor.torque_constant_Nm_per_A);
   require_positive(name.c_str(), "terminal_resistance", motor.terminal_resistance_ohm);
@@ -137,7 +138,7 @@ MotorConfig make_motor_config(const plant::MotorParameters& motor, const MotorTh
   config.inductance_H = motor.terminal_inductance_H;
   config.supply_voltage_V = motor.nominal_voltage_V;
   config.continuous_current_A = motor.nominal_current_A;
-  config.peak_current_A = 2.0 * motor.nominal_current_A;
+  config.peak_current_A = output_current_limit_A > 0.0 ? output_current_limit_A : 2.0 * motor.nominal_current_A;
   config.over_current_trip_A = 1.5 * config.peak_current_A;
   config.thermal = derive_thermal_config(motor, thermal);
   return config;

@@ -107,12 +107,13 @@ struct MotorConfig {
 };
 
 // The drive's defaults for a motor: supply = the winding's nominal voltage (chosen: the 24 V battery),
-// peak current 2 x nominal (chosen: the EPOS4's default output current limit is twice the nominal
-// current), continuous = nominal, over-current trip at 1.5 x peak (chosen: above what the current loop
+// peak current = output_current_limit_A (the drive data's 3001h:02; 0 = 2 x nominal, the EPOS4's
+// factory setting), continuous = nominal, over-current trip at 1.5 x peak (chosen: above what the current loop
 // lets through when it holds the peak limit, so the flag means a current the controller did not
 // command: a voltage command, a stall at full voltage), thermal model from derive_thermal_config.
 // Throws std::invalid_argument naming the field when a motor number is not positive.
-MotorConfig make_motor_config(const plant::MotorParameters& motor, const MotorThermalData& thermal = {});
+MotorConfig make_motor_config(const plant::MotorParameters& motor, const MotorThermalData& thermal = {},
+                              double output_current_limit_A = 0.0);
 
 class MotorModel {
  public:

@@ -497,6 +497,35 @@ TEST(DriveData, MotorSideTorqueFollowsThePowerFlow) {
   EXPECT_NEAR(motor_voltage_V(knee.motor, knee.motor.stall_torque_Nm, 0.0), 24.0, 0.05);
 }
 
+// The servo's output current limit (EPOS4 3001h:02): knee and ankle_pf at 25 A for the swing's short
+// peaks, ankle_ie at the factory 2 x nominal; below the nominal current it is refused with its place.
+TEST(DriveData, OutputCurrentLimitIsReadPerDriveAndDefaultsToTwiceNominal) {
+  const auto& drives = legbench::config::default_drive_data();
+  EXPECT_DOUBLE_EQ(drives[0].output_current_limit_A, 25.0);
+  EXPECT_DOUBLE_EQ(drives[1].output_current_limit_A, 25.0);
+  EXPECT_DOUBLE_EQ(drives[2].output_current_limit_A, 0.0);
+  EXPECT_DOUBLE_EQ(legbench::plant::output_current_limit_A(drives[0]), 25.0);
+  EXPECT_DOUBLE_EQ(legbench::plant::output_current_limit_A(drives[2]), 2.0 * 4.26);
+
+  TempFiles files;
+  std::string text = legbench::config::kEmbeddedDriveData;
+  const std::string key = "output_current_limit_A: 25 ";
+  const std::size_t at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, key.size(), "output_current_limit_A: 3  ");
+  const std::string low = files.write("low.yaml", text);
+  try {
+    (void)legbench::config::load_drive_data(low);
+    FAIL() << "no error";
+  } catch (const ConfigError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find(low + ":"), std::string::npos) << message;
+    EXPECT_NE(message.find("drives.knee.output_current_limit_A: must not be below the motor's nominal current (3 A < 4.26 A)"),
+              std::string::npos)
+        << message;
+  }
+}
+
 TEST(DriveData, ErrorsNameFileLineAndKey) {
   TempFiles files;
   const std::string missing = "no/drives.yaml";

@@ -244,10 +244,10 @@ TEST(DriveAxis, BlockedJointTripsTheFollowingErrorFault) {
   rig.axis().clear_faults();
   EXPECT_FALSE(rig.axis().feedback().faults.any());
 
-  // The same with the joint free but loaded far beyond the drive (100 N m against ~22 N m at the peak
-  // current): the motor loses, the error grows, the fault comes.
+  // The same with the joint free but loaded far beyond the drive (250 N m against ~64 N m driving and
+  // ~120 N m braking at the 25 A output current limit): the motor loses, the error grows, the fault comes.
   InertiaRig loaded(knee_config());
-  loaded.load_Nm = -100.0;
+  loaded.load_Nm = -250.0;
   bool faulted = false;
   for (int k = 0; k < 100 && !faulted; ++k) faulted = loaded.period(csp(0)).faults.following_error;
   EXPECT_TRUE(faulted);
@@ -291,11 +291,25 @@ TEST(DriveAxis, EncoderReadsTheMotorSideOfThePlay) {
   EXPECT_EQ(axis.encoder_count(0.5), axis.feedback().position_actual);
 }
 
+// The emulated drive limits its current to the drive data's output current limit (3001h:02), and trips
+// on over-current only above what its loop then lets through.
+TEST(DriveAxis, CurrentLimitIsTheDriveDataOutputCurrentLimit) {
+  const auto& drives = config::default_drive_data();
+  const AxisConfig knee = make_axis_config(drives[0], kKneeLegInertia);
+  EXPECT_DOUBLE_EQ(knee.motor.peak_current_A, 25.0);
+  EXPECT_DOUBLE_EQ(knee.motor.continuous_current_A, 4.26);
+  EXPECT_GT(knee.motor.over_current_trip_A, knee.motor.peak_current_A);
+  const AxisConfig ankle_ie = make_axis_config(drives[2], 0.01);
+  EXPECT_DOUBLE_EQ(ankle_ie.motor.peak_current_A, 2.0 * 4.26);
+}
+
 // Given cst demanding beyond the peak on a blocked joint, the current holds the 8.52 A limit until the
 // winding reaches 155 degC (the axis latches over-temperature), then the drive derates to the continuous
 // 4.26 A, which holds the winding at its limit.
 TEST(DriveAxis, OverTemperatureDeratesToTheContinuousCurrent) {
-  InertiaRig rig(knee_config());
+  plant::DriveParameters factory = config::default_drive_data()[0];
+  factory.output_current_limit_A = 0.0;  // the EPOS4's factory limit, 2 x nominal = 8.52 A
+  InertiaRig rig(make_axis_config(factory, kKneeLegInertia));
   rig.blocked = true;
   AxisCommand command;
   command.enabled = true;

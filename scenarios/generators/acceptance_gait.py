@@ -55,6 +55,8 @@ import argparse
 import sys
 from math import cos, degrees, pi, radians, sin
 
+from gait_paths import (SAMPLES, cubic_rest_text, eased, hermite, periodic_spline, rotated, via_points,
+                        weight_via_points)
 from leg_kinematics_2d import SPHERE_RADIUS_M, contact_sphere_centres
 
 GROUND_Y_M = -0.946
@@ -62,7 +64,6 @@ HEEL_AT_STRIKE_X_M = 0.30
 HEEL_AT_LIFT_X_M = -0.25
 FOOT_FLAT_FROM = 0.10   # cycle fractions
 LIFT_AT = 0.45
-SAMPLES = 200           # solver resolution per cycle
 # The scenario's t = 0 is at 70 % of the gait, mid-swing: the daemon brings the leg up to its start pose,
 # and down again after the last cycle, with the foot in the air (9 cm above the belt), never pressed
 # into it by joints that are not powered yet or any more.
@@ -70,43 +71,10 @@ START_PHASE = 0.70
 # The weight-bearing fraction: 0 at heel strike (the axis still holds the hip), 1 from 8 % to 35 %, off
 # again at the lift (45 %); cycle fraction, value.
 WEIGHT_POINTS = [(0.0, 0.0), (0.08, 1.0), (0.35, 1.0), (LIFT_AT, 0.0), (1.0, 0.0)]
-VIA_POINT_EVERY = 5     # samples: every 2.5 % of the cycle
 LAND_MPS = 0.1          # heel's vertical speed at heel strike
 CLEARANCE_M = 0.44      # u^3 (1 - u)^2 x this: ~7 mm of heel clearance at 90 % of the cycle, 0 at strike
 AXIS_SAG_M = 4.42 * 9.81 / 2e4  # the axis spring under the leg in swing: m_leg g / k (plant-model.md defaults)
 SAG_OUT, SAG_IN = 0.03, 0.07    # cycle fractions: blended out after heel strike, in again before the lift
-
-
-def periodic_spline(xs, ys, period):
-    """The C2 periodic cubic spline through (xs, ys), as the scenario loader builds it."""
-    n = len(xs)
-    h = [((xs[(i + 1) % n] - xs[i]) % period) or period for i in range(n)]
-    rows = []
-    for i in range(n):
-        row = [0.0] * (n + 1)
-        im = (i - 1) % n
-        row[im] += h[im]
-        row[i] += 2 * (h[im] + h[i])
-        row[(i + 1) % n] += h[i]
-        row[n] = 6 * ((ys[(i + 1) % n] - ys[i]) / h[i] - (ys[i] - ys[im]) / h[im])
-        rows.append(row)
-    for c in range(n):  # Gauss-Jordan with partial pivoting (n is tiny)
-        pivot = max(range(c, n), key=lambda r: abs(rows[r][c]))
-        rows[c], rows[pivot] = rows[pivot], rows[c]
-        for r in range(n):
-            if r != c and rows[r][c] != 0:
-                f = rows[r][c] / rows[c][c]
-                rows[r] = [a - f * b for a, b in zip(rows[r], rows[c])]
-    m = [rows[i][n] / rows[i][i] for i in range(n)]
-
-    def value(x):
-        x %= period
-        i = max(j for j in range(n) if xs[j] <= x)
-        j = (i + 1) % n
-        t, hi = x - xs[i], h[i]
-        return (m[i] * (hi - t) ** 3 / (6 * hi) + m[j] * t ** 3 / (6 * hi) +
-                (ys[i] / hi - m[i] * hi / 6) * (hi - t) + (ys[j] / hi - m[j] * hi / 6) * t)
-    return value
 
 
 KNEE_DEG = periodic_spline([0, 0.12, 0.45, 0.60, 0.72, 0.86], [3, 9, 5, 20, 45, 20], 1.0)
@@ -116,16 +84,6 @@ def foot_pitch_deg(phase):
     if phase <= FOOT_FLAT_FROM:  # heel rocker: 20 deg toe-up rolled flat, cosine-eased
         return 20 * (1 - (1 - cos(pi * phase / FOOT_FLAT_FROM)) / 2)
     return 0.0
-
-
-def hermite(p0, v0, p1, v1, u, length):
-    return ((2 * u ** 3 - 3 * u ** 2 + 1) * p0 + (u ** 3 - 2 * u ** 2 + u) * length * v0 +
-            (-2 * u ** 3 + 3 * u ** 2) * p1 + (u ** 3 - u ** 2) * length * v1)
-
-
-def eased(x):
-    x = min(max(x, 0.0), 1.0)
-    return (1 - cos(pi * x)) / 2
 
 
 def axis_sag_m(phase):
@@ -185,40 +143,8 @@ def build(cycle_s):
     return samples, belt_mps
 
 
-def rotated(samples, start_phase, cycle_s):
-    """The samples with the one at start_phase first, times from 0 again."""
-    shift = round(start_phase * SAMPLES)
-    order = samples[shift:] + samples[:shift]
-    return [(i / SAMPLES * cycle_s,) + tuple(s[1:]) for i, s in enumerate(order)]
-
-
-def via_points(samples, column, cycle_s):
-    pairs = [(s[0], s[column]) for s in samples[::VIA_POINT_EVERY]] + [(cycle_s, samples[0][column])]
-    return "[" + ", ".join("[%.4g, %.4g]" % pair for pair in pairs) + "]"
-
-
-def weight_via_points(start_phase, cycle_s):
-    """WEIGHT_POINTS moved to the rotated cycle; rest-to-rest cubics between them stay within [0, 1]."""
-    def w(phase):
-        phase %= 1.0
-        for (a, wa), (b, wb) in zip(WEIGHT_POINTS, WEIGHT_POINTS[1:]):
-            if a <= phase <= b:
-                return wa + (wb - wa) * (phase - a) / (b - a)
-        return WEIGHT_POINTS[-1][1]
-    corners = sorted({((p - start_phase) % 1.0) for p, _ in WEIGHT_POINTS} | {0.0})
-    pairs = [(c * cycle_s, w(c + start_phase)) for c in corners] + [(cycle_s, w(start_phase))]
-    return "[" + ", ".join("[%.4g, %.4g]" % pair for pair in pairs) + "]"
-
-
-def ie_value(phase):
-    """ankle_ie, deg: 0 in stance, a 3 deg excursion in swing (rest-to-rest cubics, as cubic_rest draws them)."""
-    points = [(0.0, 0.0), (0.55, 0.0), (0.75, 3.0), (0.95, 0.0), (1.0, 0.0)]
-    phase %= 1.0
-    for (a, va), (b, vb) in zip(points, points[1:]):
-        if a <= phase <= b:
-            u = (phase - a) / (b - a)
-            return va + (vb - va) * (3 * u * u - 2 * u * u * u)
-    return 0.0
+# ankle_ie, deg: 0 in stance, a 3 deg excursion in swing.
+IE_POINTS = [(0.0, 0.0), (0.55, 0.0), (0.75, 3.0), (0.95, 0.0), (1.0, 0.0)]
 
 
 def main():
@@ -232,10 +158,7 @@ def main():
     T = args.cycle_s
     samples, belt_mps = build(T)
     samples = rotated(samples, args.start_phase, T)
-    ie_points = [(p, v) for p, v in [(0.55, 0.0), (0.75, 3.0), (0.95, 0.0)]]
-    ie_pairs = sorted((((p - args.start_phase) % 1.0) * T, v) for p, v in ie_points)
-    ie_text = "[[0, %.4g], " % ie_value(args.start_phase) + ", ".join("[%.4g, %.4g]" % pair for pair in ie_pairs) + \
-              ", [%g, %.4g]]" % (T, ie_value(args.start_phase))
+    ie_text = cubic_rest_text(IE_POINTS, args.start_phase, T)
     sys.stdout.write(f"""# The acceptance gait: a treadmill walk on a hip-motion bench, stance on heel and toe, {args.load_kg:g} kg of
 # the bench's load on the leg in stance. The cycle starts mid-swing ({args.start_phase:g} of the gait; heel strike at
 # t = {((1 - args.start_phase) % 1.0) * T:.4g} s). GENERATED by scenarios/generators/acceptance_gait.py (its header says
@@ -258,7 +181,7 @@ hip:
   x_m:       [[0, 0], [{T:g}, 0]]
   y_m:       {{mode: periodic_spline, points: {via_points(samples, 4, T)}}}
   thigh_deg: {{mode: periodic_spline, points: {via_points(samples, 2, T)}}}
-  weight_fraction: {{mode: cubic_rest, points: {weight_via_points(args.start_phase, T)}}}
+  weight_fraction: {{mode: cubic_rest, points: {weight_via_points(WEIGHT_POINTS, args.start_phase, T)}}}
 contact:
   ground_y_m: {GROUND_Y_M}
   treadmill_speed_mps: {belt_mps:.4f}

@@ -138,7 +138,9 @@ void CascadeController::begin_period(const SetPoints& set_points, std::int32_t p
   const bool uses_velocity_loop = is_csp || set_points.mode == cia402::Mode::cyclic_sync_velocity;
   if (is_csp) {
     // Entering csp the ramp starts where the motor is; in csp it starts at the last target.
-    previous_target_ = was_csp ? static_cast<std::int64_t>(set_points_.target_position) : position_actual;
+    const std::int64_t previous = was_csp ? static_cast<std::int64_t>(set_points_.target_position) : position_actual;
+    previous_step_ = was_csp ? static_cast<double>(previous - previous_target_) : 0.0;
+    previous_target_ = previous;
   }
   if (!uses_velocity_loop) velocity_pi_.reset();
   if (!is_csp) exceeded_ticks_ = -1;
@@ -169,15 +171,16 @@ double CascadeController::update_motion_loops(std::int32_t position_actual, doub
   switch (set_points_.mode) {
     case cia402::Mode::cyclic_sync_position: {
       const std::int64_t target = set_points_.target_position;
+      const double step = static_cast<double>(target - previous_target_);
+      const double u = static_cast<double>(velocity_tick_) / ticks_.velocity_per_period;
+      const double bend = config_.second_order_interpolation ? step - previous_step_ : 0.0;  // acceleration x period^2
       position_demand_ = config_.interpolate_position
-                             ? static_cast<double>(previous_target_) +
-                                   static_cast<double>(target - previous_target_) * velocity_tick_ /
-                                       ticks_.velocity_per_period
+                             ? static_cast<double>(previous_target_) + step * u + 0.5 * bend * (u * u - u)
                              : static_cast<double>(target);
       const std::int64_t error = std::llround(position_demand_) - static_cast<std::int64_t>(position_actual);
       check_following_error(error);
       const double demand_slope_radps =
-          static_cast<double>(target - previous_target_) * rad_per_increment_ / ticks_.period_s;
+          (step + bend * (u - 0.5)) * rad_per_increment_ / ticks_.period_s;
       velocity_demand_radps_ = std::clamp(
           g.position_p_per_s * static_cast<double>(error) * rad_per_increment_ +
               config_.demand_velocity_feedforward * demand_slope_radps +

@@ -23,8 +23,9 @@
 //
 // In csp the position demand ramps linearly over the period from the previous target to the new one
 // (the demand at the period's k-th velocity tick is prev + (target - prev) k / n), so a trajectory
-// sampled at the SYNC instants is followed without steps; interpolate_position = false holds the new
-// target for the whole period instead. EPOS4: verify its interpolation in csp. The following error is
+// sampled at the SYNC instants is followed without steps, or with second_order_interpolation along the
+// parabola of the last three targets (CascadeConfig); interpolate_position = false holds the new target
+// for the whole period instead. EPOS4: verify its interpolation in csp. The following error is
 // checked at every velocity tick against the window 6065h for the time-out 6066h: the fault is set once
 // |error| > window has held for timeout (0xFFFFFFFF switches the check off, CiA 402).
 //
@@ -124,6 +125,16 @@ struct CascadeConfig {
   CascadeGains gains;
   FollowingErrorLimits following_error;
   bool interpolate_position = true;
+  // csp, with interpolate_position: second-order interpolation. The linear ramp's slope is constant over
+  // each period and steps at every SYNC, so a motion that accelerates leaves the velocity loop a sawtooth
+  // error of +-(acceleration x period / 2) at the motor, which its P gain turns into a current ripple of
+  // several amperes at the knee of a natural gait (and the train's efficiency, applied by the direction
+  // of each tick's torque, into a friction-like loss). Second order: the demand passes through the
+  // previous and the new target with the curvature of the last two steps, p(u) = p0 + s u + b (u^2 - u) / 2
+  // (u in [0, 1] over the period, s the new step, b = s - the previous step), and its slope
+  // (s + b (u - 1/2)) / period goes on smoothly across the SYNC for a constant acceleration. The emulated
+  // EPOS4 turns it on (AxisConfig); CiA 402 leaves the choice to the drive (60C0h). EPOS4: verify.
+  bool second_order_interpolation = false;
   bool back_emf_feedforward = true;
   // csp: the velocity demand gets the slope of the position demand, (607Ah - previous 607Ah) / period,
   // times this factor, as the EPOS4's position controller adds its "feed-forward velocity" (30A1h:04,
@@ -203,6 +214,7 @@ class CascadeController {
   SetPoints set_points_;
   bool active_ = false;
   std::int64_t previous_target_ = 0;
+  double previous_step_ = 0.0;  // the last period's target step (increments)
   int velocity_tick_ = 0;
   PiController velocity_pi_;
   PiController current_pi_;

@@ -156,6 +156,46 @@ TEST(CascadeController, CspDemandRampsOverThePeriod) {
   EXPECT_DOUBLE_EQ(h.position_demand_increments(), 400.0);
 }
 
+// Second order: targets of a constant acceleration (steps 100, 200, 300: a bend of 100 increments per
+// period) are followed along their parabola, and the velocity demand's feed-forward goes on across the
+// SYNC without the linear ramp's step.
+TEST(CascadeController, CspSecondOrderDemandFollowsTheParabola) {
+  const TickCounts ticks = resolve_timing(LoopTiming{});
+  CascadeConfig config = knee_cascade();
+  config.second_order_interpolation = true;
+  config.demand_velocity_feedforward = 1.0;
+  config.gains.position_p_per_s = 0.0;  // the feed-forward alone: the demand's slope
+  CascadeController c(config, ticks);
+  c.reset(0);
+  SetPoints sp;
+  sp.mode = cia402::Mode::cyclic_sync_position;
+  const double n = ticks.velocity_per_period;
+  const double rad_per_increment = 2 * std::numbers::pi / 4096;
+  double last_slope = 0.0;
+  std::int64_t target = 0;
+  for (int period = 1; period <= 3; ++period) {
+    target += 100 * period;
+    sp.target_position = static_cast<std::int32_t>(target);
+    c.begin_period(sp, 0);
+    for (int k = 0; k < ticks.velocity_per_period; ++k) {
+      c.update_motion_loops(0, 0.0, 8.0);
+      if (period < 2) continue;  // the first period has no previous step to bend with
+      // The parabola through the last three targets (the steps grow by 100 each period).
+      const double u = k / n;
+      const double prev = static_cast<double>(target - 100 * period);
+      const double expected = prev + 100.0 * period * u + 0.5 * 100.0 * (u * u - u);
+      EXPECT_NEAR(c.position_demand_increments(), expected, 1e-9) << period << " " << k;
+      const double slope = (100.0 * period + 100.0 * (u - 0.5)) * rad_per_increment / ticks.period_s;
+      EXPECT_NEAR(c.velocity_demand_radps(), slope, 1e-9);
+      if (k == 0 && period == 3) {
+        // across the SYNC the slope moves on by one tick's worth of the acceleration, not by a whole step
+        EXPECT_NEAR(slope - last_slope, 100.0 / n * rad_per_increment / ticks.period_s, 1e-9);
+      }
+      last_slope = slope;
+    }
+  }
+}
+
 // Given the window 2000 and the time-out 10 ms (20 velocity ticks of 0.5 ms), when the error leaves the
 // window and stays out, then the fault comes at the 21st tick outside (10 ms after the first); an error
 // that returns inside restarts the count; 0xFFFFFFFF switches the check off.

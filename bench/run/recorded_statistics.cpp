@@ -26,11 +26,15 @@ void add_recorded_statistics(RunStatistics& statistics, const SamplesTable& t, c
                              bool ground_contact) {
   const std::size_t n = t.rows();
   if (n == 0) return;
+  // From the torque the drive reports (6077h, a mean over each period, every SYNC), not from its current
+  // (30D1h:02, one instant every 5th SYNC: it samples the current loop's ripple at a fixed point of the
+  // control cycle, which biases its RMS either way by several amperes at a natural cadence).
   for (int j = 0; j < plant::kJointCount; ++j) {
-    const std::vector<double>& current = t.column(std::string(plant::kJointNames[j]) + "_current_A");
+    const std::vector<double>& drive_torque = t.column(std::string(plant::kJointNames[j]) + "_torque_Nm");
+    const double ratio = plant::total_ratio(drives[j]);
     double sum_squares = 0.0;
-    for (double i : current) sum_squares += i * i;
-    const double nominal = drives[j].motor.nominal_current_A;
+    for (double tau : drive_torque) sum_squares += (tau / ratio) * (tau / ratio);
+    const double nominal = drives[j].motor.nominal_torque_Nm;
     statistics.motor_duty[j] = nominal > 0.0 ? std::sqrt(sum_squares / static_cast<double>(n)) / nominal : 0.0;
   }
   add_drive_temperatures(statistics, t);

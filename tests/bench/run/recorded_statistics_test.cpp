@@ -10,6 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/config/drive_data.h"
+#include "plant/drive_parameters.h"
+
 namespace {
 
 using legbench::bench::add_drive_temperatures;
@@ -51,6 +54,33 @@ TEST(RecordedDriveTemperature, BelowZeroIsAReadingToo) {
   RunStatistics s;
   add_drive_temperatures(s, table({std::nan(""), -5.5}, {40.0, 41.0}, {kNaN, 25.0}));
   EXPECT_EQ(s.max_drive_temperature_C[0].value_or(99.0), -5.5) << "a cold drive is a reading too";
+}
+
+}  // namespace
+
+namespace {
+
+// The motor duty is the RMS of the motor torque the drives report (the <joint>_torque_Nm column is that
+// torque times N) over the motor's nominal torque, whatever the sampled current says: a knee whose
+// drive torque alternates +-N x 0.24 N m (twice the nominal 0.12 N m) has duty 2, its current column
+// (an instant of the current loop's ripple) notwithstanding; a still joint has 0.
+TEST(RecordedMotorDuty, IsTheRmsReportedMotorTorqueOverTheNominalTorque) {
+  const auto& drives = legbench::config::default_drive_data();
+  const double n_knee = legbench::plant::total_ratio(drives[0]);
+  const double n_ankle = legbench::plant::total_ratio(drives[1]);
+  SamplesTable t;
+  t.add_column("knee_torque_Nm") = {0.24 * n_knee, -0.24 * n_knee, 0.24 * n_knee, -0.24 * n_knee};
+  t.add_column("ankle_pf_torque_Nm") = {0.06 * n_ankle, 0.06 * n_ankle, 0.0, 0.0};
+  t.add_column("ankle_ie_torque_Nm") = {0.0, 0.0, 0.0, 0.0};
+  t.add_column("knee_current_A") = {0.0, 0.0, 0.0, 0.0};
+  t.add_column("ankle_pf_current_A") = {30.0, 30.0, 30.0, 30.0};
+  t.add_column("ankle_ie_current_A") = {0.0, 0.0, 0.0, 0.0};
+  t.phases().assign(4, "gait");
+  RunStatistics s;
+  legbench::bench::add_recorded_statistics(s, t, drives, false);
+  EXPECT_NEAR(s.motor_duty[0], 2.0, 1e-12);
+  EXPECT_NEAR(s.motor_duty[1], std::sqrt(0.5) * 0.5, 1e-12);
+  EXPECT_EQ(s.motor_duty[2], 0.0);
 }
 
 }  // namespace

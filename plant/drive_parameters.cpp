@@ -1,6 +1,7 @@
 #include "plant/drive_parameters.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace legbench::plant {
@@ -51,6 +52,19 @@ double motor_speed_radps(const DriveParameters& drive, double joint_speed_radps)
 
 double motor_torque_Nm(const DriveParameters& drive, double joint_torque_Nm, double joint_speed_radps) {
   return through_efficiency(joint_torque_Nm, joint_speed_radps, total_efficiency(drive)) / total_ratio(drive);
+}
+
+double power_flow_exponent(double torque, double joint_speed_radps, double blend_speed_radps) {
+  if (torque == 0.0) return 0.0;
+  const double sign = torque > 0.0 ? 1.0 : -1.0;
+  if (blend_speed_radps <= 0.0) return joint_speed_radps * sign >= 0.0 ? 1.0 : -1.0;
+  return sign * std::tanh(joint_speed_radps / blend_speed_radps);
+}
+
+double blended_motor_torque_Nm(const DriveParameters& drive, double joint_torque_Nm, double joint_speed_radps,
+                               double blend_speed_radps) {
+  const double s = power_flow_exponent(joint_torque_Nm, joint_speed_radps, blend_speed_radps);
+  return joint_torque_Nm / (total_ratio(drive) * std::pow(total_efficiency(drive), s));
 }
 
 double gearhead_output_torque_Nm(const DriveParameters& drive, double joint_torque_Nm, double joint_speed_radps) {

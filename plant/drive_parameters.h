@@ -97,6 +97,18 @@ JointVector reflected_inertias_kgm2(const DriveSet& drives);
 double motor_speed_radps(const DriveParameters& drive, double joint_speed_radps);
 // Motor torque needed for a joint torque at a joint speed, N m (signed; efficiency by power flow).
 double motor_torque_Nm(const DriveParameters& drive, double joint_torque_Nm, double joint_speed_radps);
+
+// The efficiency by power flow near standstill. The hard switch above jumps by 1/eta^2 (1.9 at the knee)
+// as the joint's speed changes sign under load; a stepped simulation holding a joint still would
+// chatter on it, so the emulator's gear model blends it: eta^s with s = sign(torque) tanh(qd / v_s),
+// 1 when the motor drives, -1 when the joint back-drives it, 0 (no loss counted) at standstill. Whatever
+// compares a drive with that emulator (the model check) must count the losses the same way.
+inline constexpr double kEfficiencyBlendSpeed_radps = 0.05;  // v_s, joint side
+// s above; blend_speed_radps = 0 gives the hard switch (qd = 0 counts as the motor driving).
+double power_flow_exponent(double torque, double joint_speed_radps, double blend_speed_radps);
+// motor_torque_Nm with the blended factor: joint torque / (N eta^s).
+double blended_motor_torque_Nm(const DriveParameters& drive, double joint_torque_Nm, double joint_speed_radps,
+                               double blend_speed_radps = kEfficiencyBlendSpeed_radps);
 // Torque at the gearhead output for a joint torque (through the linkage, efficiency by power flow).
 double gearhead_output_torque_Nm(const DriveParameters& drive, double joint_torque_Nm, double joint_speed_radps);
 // Terminal voltage the motor needs at a motor torque and speed, steady state: R tau / k_M + omega / k_n.

@@ -10,7 +10,7 @@ plant::LegParameters with_drive_armature(plant::LegParameters leg, const plant::
 }
 
 double drive_torque_Nm(const plant::DriveParameters& drive, double joint_torque_Nm, double joint_speed_radps) noexcept {
-  return plant::total_ratio(drive) * plant::motor_torque_Nm(drive, joint_torque_Nm, joint_speed_radps);
+  return plant::total_ratio(drive) * plant::blended_motor_torque_Nm(drive, joint_torque_Nm, joint_speed_radps);
 }
 
 FeedforwardModel::FeedforwardModel(const plant::LegParameters& leg, const plant::DriveSet& drives)

@@ -7,7 +7,8 @@
 // Why two torques: the drive's torque offset 60B2h is a MOTOR torque (per mille of its rated torque),
 // and the drive train between motor and joint loses power (gearhead and linkage efficiency eta): to put
 // tau on the joint the motor must give tau / (N eta) when it drives the joint, and only tau eta / N when
-// the joint back-drives it (plant::motor_torque_Nm). The drive units module converts kinematically
+// the joint back-drives it (plant::motor_torque_Nm; blended near standstill as the emulated train is,
+// plant::blended_motor_torque_Nm). The drive units module converts kinematically
 // (cia402::torque_to_drive: joint torque / N), so the controller hands it drive_torque_Nm =
 // N x motor torque, the joint torque a lossless train would need for the same motor torque.
 // Contact forces are not in the feed-forward: the daemon does not know them on a real bench.
@@ -44,7 +45,7 @@ class FeedforwardModel {
   Feedforward latest_;
 };
 
-// The torque to send for a joint torque at a joint speed (see above): N x plant::motor_torque_Nm. The
+// The torque to send for a joint torque at a joint speed (see above): N x plant::blended_motor_torque_Nm. The
 // feed-forward's conversion, and the cyclic synchronous torque mode's (bench/run/mode_control.h).
 double drive_torque_Nm(const plant::DriveParameters& drive, double joint_torque_Nm, double joint_speed_radps) noexcept;
 

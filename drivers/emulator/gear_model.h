@@ -39,7 +39,7 @@ struct GearTrainConfig {
   // v_s above (joint side). chosen: 0.05 rad/s, five times the leg's friction velocity scale (0.01 rad/s).
   // With 0.5 ms plant steps its damping times the step stays below 0.05 J for the knee holding gravity
   // and below 0.9 J in the worst case (ankle_ie, peak current, J = 0.042 kg m^2).
-  double efficiency_speed_scale_radps = 0.05;
+  double efficiency_speed_scale_radps = plant::kEfficiencyBlendSpeed_radps;
   double backlash_rad = 0.0;        // total play b at the joint
   double rotor_inertia_kgm2 = 0.0;  // J_r = (J_rotor + J_gear) N^2 at the joint
 };
@@ -54,12 +54,10 @@ inline GearTrainConfig make_gear_train_config(const plant::DriveParameters& driv
   return config;
 }
 
-// s of the efficiency factor eta^s: +1 the motor drives, -1 the joint back-drives, blended near qd = 0.
+// s of the efficiency factor eta^s: +1 the motor drives, -1 the joint back-drives, blended near qd = 0
+// (plant::power_flow_exponent, which the model check shares).
 inline double power_flow_exponent(const GearTrainConfig& gear, double torque_sign_source, double joint_speed_radps) {
-  if (torque_sign_source == 0.0) return 0.0;
-  const double sign = torque_sign_source > 0.0 ? 1.0 : -1.0;
-  if (gear.efficiency_speed_scale_radps <= 0.0) return joint_speed_radps * sign >= 0.0 ? 1.0 : -1.0;
-  return sign * std::tanh(joint_speed_radps / gear.efficiency_speed_scale_radps);
+  return plant::power_flow_exponent(torque_sign_source, joint_speed_radps, gear.efficiency_speed_scale_radps);
 }
 
 // The torque on the joint from a motor torque, through ratio and efficiency.

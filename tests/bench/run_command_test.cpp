@@ -242,13 +242,13 @@ TEST_F(RunCommand, AnEmulatedLegUnlikeItsModelFailsTheModelCheckWhileItTracks) {
   }
 }
 
-// Walking at a natural cadence (published gait, 1.1 s strides, scenarios/generators/published_gait.py)
+// Walking at a natural cadence (published gait, 1.1 s strides, scenarios/generators/natural_gait.py)
 // needs the drive data's 25 A output current limit at the knee (the factory 2 x 4.26 A trips on
 // following error in mid-swing): the run completes without a safe stop and tracks within its limits.
 // Its verdict is not asserted: the knee's duty and the model check's swing residual fail at this
 // cadence (the generator's header has the figures).
 TEST_F(RunCommand, NaturalCadenceGaitCompletesAndTracks) {
-  const CliRun run = legbench("run tests/data/scenarios/published_gait.yaml --lockstep --cycles 3 --no-dds --quiet --out " +
+  const CliRun run = legbench("run scenarios/natural_gait.yaml --lockstep --cycles 3 --no-dds --quiet --out " +
                               shell_quote(out("n").string()));
   ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.out << run.err;
   const nlohmann::json report = report_of(run_folder(out("n")));

@@ -497,6 +497,23 @@ TEST(DriveData, MotorSideTorqueFollowsThePowerFlow) {
   EXPECT_NEAR(motor_voltage_V(knee.motor, knee.motor.stall_torque_Nm, 0.0), 24.0, 0.05);
 }
 
+// Blended near standstill as the emulator's train is (s = sign(tau) tanh(qd / 0.05 rad/s)): no loss
+// counted when still, the hard switch's values from ~5 x 0.05 rad/s on, odd in (torque, speed), and the hard
+// switch again with a blend speed of 0.
+TEST(DriveData, BlendedMotorTorqueCountsNoLossAtStandstill) {
+  using namespace legbench::plant;
+  const DriveParameters& knee = legbench::config::default_drive_data()[0];
+  const double n = total_ratio(knee), eta = total_efficiency(knee);
+  EXPECT_NEAR(blended_motor_torque_Nm(knee, 10.0, 0.0), 10.0 / n, 1e-12);
+  EXPECT_NEAR(blended_motor_torque_Nm(knee, 10.0, 0.5), motor_torque_Nm(knee, 10.0, 0.5), 1e-6);
+  EXPECT_NEAR(blended_motor_torque_Nm(knee, 10.0, -0.5), motor_torque_Nm(knee, 10.0, -0.5), 1e-6);
+  EXPECT_NEAR(blended_motor_torque_Nm(knee, 10.0, 0.05), 10.0 / (n * std::pow(eta, std::tanh(1.0))), 1e-12);
+  EXPECT_NEAR(blended_motor_torque_Nm(knee, -10.0, -0.05), -blended_motor_torque_Nm(knee, 10.0, 0.05), 1e-12);
+  EXPECT_NEAR(blended_motor_torque_Nm(knee, -10.0, 0.05), -10.0 * std::pow(eta, std::tanh(1.0)) / n, 1e-12);  // back-driven
+  EXPECT_NEAR(blended_motor_torque_Nm(knee, 10.0, 0.0, 0.0), motor_torque_Nm(knee, 10.0, 0.0), 1e-12);
+  EXPECT_EQ(power_flow_exponent(0.0, 1.0, kEfficiencyBlendSpeed_radps), 0.0);
+}
+
 // The servo's output current limit (EPOS4 3001h:02): knee and ankle_pf at 25 A for the swing's short
 // peaks, ankle_ie at the factory 2 x nominal; below the nominal current it is refused with its place.
 TEST(DriveData, OutputCurrentLimitIsReadPerDriveAndDefaultsToTwiceNominal) {

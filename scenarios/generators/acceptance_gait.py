@@ -35,7 +35,7 @@ following-error window. So the stance here is solved, not drawn:
 Every path is then sampled every 2.5 % of the cycle as via-points of the scenario's periodic spline.
 
 Checked (re-run both after a change): `legbench plant` on the result (all drives PASS), and
-`legbench run` on it in lockstep (PASS; the largest following error 0.05 / 0.03 / 0.002 deg, one
+`legbench run` on it in lockstep (PASS; the largest following error 0.008 / 0.024 / 0.002 deg, one
 contact per stance, heel strike at phase -0.003, the heel moves < 2 mm on the belt while loaded,
 vertical force peak ~200 N at foot flat; the knee touches its current limit for a few ms there).
 
@@ -186,7 +186,7 @@ contact:
   ground_y_m: {GROUND_Y_M}
   treadmill_speed_mps: {belt_mps:.4f}
 acceptance:                     # what `legbench run` judges the run by
-  following_error_max_deg: {{knee: 0.5, ankle_pf: 0.5, ankle_ie: 0.25}}   # emulated: 0.05 / 0.03 / 0.002
+  following_error_max_deg: {{knee: 0.5, ankle_pf: 0.5, ankle_ie: 0.25}}   # emulated: 0.008 / 0.024 / 0.002
   overruns_max: 0
   wakeup_latency_p999_max_us: 500
   telemetry_loss_max: 0

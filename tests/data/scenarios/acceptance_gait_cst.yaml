@@ -22,7 +22,7 @@ contact:
   ground_y_m: -0.946
   treadmill_speed_mps: 0.6790
 acceptance:                     # what `legbench run` judges the run by
-  following_error_max_deg: {knee: 0.5, ankle_pf: 0.5, ankle_ie: 0.25}   # emulated: 0.05 / 0.03 / 0.002
+  following_error_max_deg: {knee: 0.5, ankle_pf: 0.5, ankle_ie: 0.25}   # emulated csp: 0.008 / 0.024 / 0.002
   overruns_max: 0
   wakeup_latency_p999_max_us: 500
   telemetry_loss_max: 0

@@ -100,6 +100,7 @@ std::vector<SamplesColumn> samples_columns(const std::string& header) {
     for (std::size_t axis = 0; axis < kAxes.size(); ++axis) {
       if (name == "heel_force_" + std::string(kAxes[axis]) + "_N") column = {SamplesField::heel_force, axis, name};
       if (name == "toe_force_" + std::string(kAxes[axis]) + "_N") column = {SamplesField::toe_force, axis, name};
+      if (axis < 2 && name == "hip_" + std::string(kAxes[axis]) + "_m") column = {SamplesField::hip_position, axis, name};
     }
     for (std::size_t j = 0; j < kJointCount; ++j) {
       for (const auto& [suffix, field] : kJointColumns) {
@@ -281,6 +282,11 @@ void RunRecording::write_row(const PendingRow& row) {
       case SamplesField::contact_known: std::snprintf(cell, sizeof cell, "%d", contact_ ? 1 : 0); break;
       case SamplesField::heel_force: std::snprintf(cell, sizeof cell, "%.6g", contact.heel_force_N[column.index]); break;
       case SamplesField::toe_force: std::snprintf(cell, sizeof cell, "%.6g", contact.toe_force_N[column.index]); break;
+      case SamplesField::hip_position:
+        std::snprintf(cell, sizeof cell, "%.9g",
+                      contact_ && contact.hip_measured ? contact.hip_position_m[column.index]
+                                                       : std::numeric_limits<double>::quiet_NaN());
+        break;
       case SamplesField::loop_timing: std::snprintf(cell, sizeof cell, "%.3f", 0.0); break;
       case SamplesField::not_on_dds: std::snprintf(cell, sizeof cell, "0"); break;
     }

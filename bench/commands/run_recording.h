@@ -41,12 +41,12 @@ namespace legbench::commands {
 // them), so that the file stays readable as the daemon's format grows.
 enum class SamplesField : std::uint8_t {
   cycle, run_time, phase, scenario_time, target, actual, velocity, feedforward, torque, current, statusword,
-  temperature, contact_known, heel_force, toe_force, loop_timing, measurement_age, not_on_dds
+  temperature, contact_known, heel_force, toe_force, hip_position, loop_timing, measurement_age, not_on_dds
 };
 
 struct SamplesColumn {
   SamplesField field = SamplesField::not_on_dds;
-  std::size_t index = 0;  // the joint, or the force's axis
+  std::size_t index = 0;  // the joint, or the force's or the hip position's axis
   std::string name;
 };
 

@@ -510,6 +510,7 @@ void BenchLoop::record_cycle(const loop::CycleTiming& timing, double compute_us)
       row.heel_force_N[i] = latest_contact_.heel_force_N[i];
       row.toe_force_N[i] = latest_contact_.toe_force_N[i];
     }
+    if (latest_contact_.hip_measured) row.hip_position_m = latest_contact_.hip_position_m;
   }
   row.wakeup_latency_us = static_cast<double>(timing.latency_ns) * 1e-3;
   row.compute_us = compute_us;

@@ -61,6 +61,9 @@ EmbeddedBench::EmbeddedBench(const config::Scenario& scenario, const plant::LegP
         sample.heel_force_N[i] = state.contact.heel_N[i];
         sample.toe_force_N[i] = state.contact.toe_N[i];
       }
+      // The emulated hip robot's encoder: where the hip is (in loaded mode the axis's slider, not y_m).
+      sample.hip_measured = true;
+      sample.hip_position_m = {state.hip.position_m.x(), state.hip.position_m.y()};
       contact->try_push(sample);  // full: the daemon is behind; telemetry of contact is best effort
     };
   }

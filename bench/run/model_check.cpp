@@ -36,32 +36,51 @@ JointColumns joint_columns(const SamplesTable& t) {
   return c;
 }
 
-// The joint's angle, speed and acceleration at the middle of the period before row k, from a least-
-// squares quadratic through the angles of the rows k - W .. k + W (Savitzky-Golay): with i the row
-// offset, q(i) = a + b i + c i^2, b = sum(i q_i) / sum(i^2) and c = sum((i^2 - m) q_i) / sum((i^2 - m)^2),
-// m = W (W + 1) / 3, evaluated at i = -1/2. From the angles, not the drive's velocity (606Ch): the
-// velocity's unit is coarse (about 0.06 rad/s at the knee), and its difference is mostly that step.
-void motion_at_mid_period(const std::vector<double>& angle, std::size_t k, double period_s,
-                          plant::JointTrajectorySample& motion, int joint) {
+// A recorded value, its rate and its second rate at the middle of the period before row k, from a
+// least-squares quadratic through the rows k - W .. k + W (Savitzky-Golay): with i the row offset,
+// v(i) = a + b i + c i^2, b = sum(i v_i) / sum(i^2) and c = sum((i^2 - m) v_i) / sum((i^2 - m)^2),
+// m = W (W + 1) / 3, evaluated at i = -1/2. For the joints from the angles, not the drive's velocity
+// (606Ch): the velocity's unit is coarse (about 0.06 rad/s at the knee), and its difference is mostly
+// that step. For the hip from the hip robot's measured position.
+struct MidPeriod {
+  double value = 0.0, rate = 0.0, second_rate = 0.0;
+};
+
+MidPeriod fit_mid_period(const std::vector<double>& samples, std::size_t k, double period_s) {
   constexpr double w = static_cast<double>(kSmoothingRows);
   constexpr double m = w * (w + 1.0) / 3.0;
   double sum = 0.0, sum_i = 0.0, sum_ii = 0.0, sum_c = 0.0, sum_cc = 0.0;
   for (std::size_t r = k - kSmoothingRows; r <= k + kSmoothingRows; ++r) {
     const double i = static_cast<double>(r) - static_cast<double>(k);
-    const double q = angle[r];
-    sum += q;
-    sum_i += i * q;
+    const double v = samples[r];
+    sum += v;
+    sum_i += i * v;
     sum_ii += i * i;
-    sum_c += (i * i - m) * q;
+    sum_c += (i * i - m) * v;
     sum_cc += (i * i - m) * (i * i - m);
   }
   const double b = sum_i / sum_ii;
   const double c = sum_c / sum_cc;
   const double a = sum / (2.0 * w + 1.0) - c * m;
   const double x = -0.5;
-  motion.q[joint] = a + b * x + c * x * x;
-  motion.qd[joint] = (b + 2.0 * c * x) / period_s;
-  motion.qdd[joint] = 2.0 * c / (period_s * period_s);
+  return {a + b * x + c * x * x, (b + 2.0 * c * x) / period_s, 2.0 * c / (period_s * period_s)};
+}
+
+void motion_at_mid_period(const std::vector<double>& angle, std::size_t k, double period_s,
+                          plant::JointTrajectorySample& motion, int joint) {
+  const MidPeriod fit = fit_mid_period(angle, k, period_s);
+  motion.q[joint] = fit.value;
+  motion.qd[joint] = fit.rate;
+  motion.qdd[joint] = fit.second_rate;
+}
+
+// The hip robot's measured position over the window of row k, when every row of it has one.
+bool hip_measured_around(const std::array<const std::vector<double>*, 2>& hip, std::size_t k) {
+  if (hip[0] == nullptr || hip[1] == nullptr) return false;
+  for (std::size_t r = k - kSmoothingRows; r <= k + kSmoothingRows; ++r) {
+    if (!std::isfinite((*hip[0])[r]) || !std::isfinite((*hip[1])[r])) return false;
+  }
+  return true;
 }
 
 Eigen::Vector3d force_at(const std::array<const std::vector<double>*, 3>& columns, std::size_t row) {
@@ -92,6 +111,10 @@ ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& 
   // Rows with a late TPDO hold an earlier SYNC's values at this row's time: a fit through them would
   // see a jump that the leg never made. Recordings without the column (DDS) have every row fresh.
   const std::vector<double>* age = t.has("measurement_age_cycles") ? &t.column("measurement_age_cycles") : nullptr;
+  // The hip robot's measured hip centre, when the recording has it (recordings made before these
+  // columns, or a bench whose robot reports none, use the scenario's hip path).
+  const std::array<const std::vector<double>*, 2> hip_measured{t.has("hip_x_m") ? &t.column("hip_x_m") : nullptr,
+                                                               t.has("hip_y_m") ? &t.column("hip_y_m") : nullptr};
   FeedforwardModel model(leg, drives);
 
   ModelCheckResult result;
@@ -114,7 +137,17 @@ ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& 
     warp.tau_s = 0.5 * (tau[k] + tau[k - 1]);
     warp.rate = (tau[k] - tau[k - 1]) / period;
     warp.rate_per_s = ((tau[k + 1] - tau[k]) / (time[k + 1] - time[k]) - warp.rate) / (0.5 * (time[k + 1] - time[k - 1]));
-    const plant::HipState hip_state = plant::warped(hip, warp);
+    plant::HipState hip_state = plant::warped(hip, warp);
+    if (hip_measured_around(hip_measured, k)) {
+      // The hip where it was: on the loaded bench the axis's slider rings on its spring when the load
+      // comes off, which the scenario's path does not know (the thigh angle is the robot's prescribed one).
+      for (int axis = 0; axis < 2; ++axis) {
+        const MidPeriod fit = fit_mid_period(*hip_measured[static_cast<std::size_t>(axis)], k, period);
+        hip_state.position_m[axis] = fit.value;
+        hip_state.velocity_mps[axis] = fit.rate;
+        hip_state.acceleration_mps2[axis] = fit.second_rate;
+      }
+    }
     plant::JointVector contact = plant::JointVector::Zero();
     if (contact_known[k] != 0.0 && contact_known[k - 1] != 0.0) {
       const Eigen::Vector3d heel_N = 0.5 * (force_at(heel, k) + force_at(heel, k - 1));

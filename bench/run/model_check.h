@@ -11,7 +11,9 @@
 //   q, qd, qdd from a least-squares quadratic through the angles of rows k-5 .. k+5 (the drive's
 //              velocity 606Ch is too coarse to differentiate)
 //   hip = the scenario's hip motion at the scenario time of the mid-period (rows hold the hip robot's
-//         scenario time), with the warp's rate from the same column
+//         scenario time), with the warp's rate from the same column; where the rows k-5 .. k+5 hold the
+//         hip robot's measured position (hip_x_m, hip_y_m), its x and y from a quadratic through them as
+//         for the joints (the thigh angle stays the scenario's: the robot prescribes it)
 //   contact: the ground forces of the recording (when known), (f_k + f_k-1) / 2, through
 //         plant::contact_joint_torques
 // and the drive torque to compare is FeedforwardModel's: the inverse dynamics on the leg with the drives'

@@ -36,6 +36,7 @@ std::string samples_csv_header() {
     for (const char* joint : plant::kJointNames) header += std::string(",") + joint + "_" + column;
   }
   header += ",contact_known,heel_force_x_N,heel_force_y_N,heel_force_z_N,toe_force_x_N,toe_force_y_N,toe_force_z_N";
+  header += ",hip_x_m,hip_y_m";
   header += ",wakeup_latency_us,compute_us,measurement_age_cycles";
   return header;
 }
@@ -94,6 +95,7 @@ void RunRecorder::write_row(const CycleRecord& r) {
   for (const auto* force : {&r.heel_force_N, &r.toe_force_N}) {
     for (double f : *force) n += std::snprintf(buffer + n, sizeof buffer - n, ",%.6g", f);
   }
+  for (double p : r.hip_position_m) n += std::snprintf(buffer + n, sizeof buffer - n, ",%.9g", p);
   std::snprintf(buffer + n, sizeof buffer - n, ",%.3f,%.3f,%d\n", r.wakeup_latency_us, r.compute_us,
                 r.measurement_age_cycles);
   samples_ << buffer;

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <functional>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -44,6 +45,8 @@ struct CycleRecord {
   // (emulated runs, or a force plate), else 0; contact_known says which.
   std::array<double, 3> heel_force_N{};
   std::array<double, 3> toe_force_N{};
+  // The hip robot's measured hip centre (world x, y); NaN when none is reported.
+  std::array<double, 2> hip_position_m{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   bool contact_known = false;
   double wakeup_latency_us = 0.0;
   double compute_us = 0.0;

@@ -65,6 +65,8 @@ void to_msg(const ContactSample& in, const char* run_id, legbench_msg_Contact& o
   out.run_time_ns = in.run_time_ns;
   std::copy(in.heel_force_N.begin(), in.heel_force_N.end(), out.heel_force_N);
   std::copy(in.toe_force_N.begin(), in.toe_force_N.end(), out.toe_force_N);
+  out.hip_measured = in.hip_measured;
+  std::copy(in.hip_position_m.begin(), in.hip_position_m.end(), out.hip_position_m);
 }
 
 void to_msg(const EventSample& in, const char* run_id, legbench_msg_Event& out) {
@@ -148,6 +150,8 @@ ContactSample from_msg(const legbench_msg_Contact& in) {
   out.run_time_ns = in.run_time_ns;
   std::copy(std::begin(in.heel_force_N), std::end(in.heel_force_N), out.heel_force_N.begin());
   std::copy(std::begin(in.toe_force_N), std::end(in.toe_force_N), out.toe_force_N.begin());
+  out.hip_measured = in.hip_measured;
+  std::copy(std::begin(in.hip_position_m), std::end(in.hip_position_m), out.hip_position_m.begin());
   return out;
 }
 

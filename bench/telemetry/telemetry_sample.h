@@ -91,6 +91,9 @@ struct ContactSample {
   std::int64_t run_time_ns = 0;
   std::array<double, 3> heel_force_N{};  // world frame: x anterior, y up (normal), z lateral
   std::array<double, 3> toe_force_N{};
+  // The hip robot's measured hip centre (world x, y) at the same instant, when it reports one.
+  bool hip_measured = false;
+  std::array<double, 2> hip_position_m{};
   friend bool operator==(const ContactSample&, const ContactSample&) = default;
 };
 

@@ -142,6 +142,11 @@ void CascadeController::begin_period(const SetPoints& set_points, std::int32_t p
     previous_step_ = was_csp ? static_cast<double>(previous - previous_target_) : 0.0;
     previous_target_ = previous;
   }
+  const bool was_csv = active_ && set_points_.mode == cia402::Mode::cyclic_sync_velocity;
+  if (set_points.mode == cia402::Mode::cyclic_sync_velocity) {
+    // In csv the ramp starts at the last target; entering csv there is none: the new one at once.
+    previous_target_velocity_ = was_csv ? set_points_.target_velocity : set_points.target_velocity;
+  }
   if (!uses_velocity_loop) velocity_pi_.reset();
   if (!is_csp) exceeded_ticks_ = -1;
   set_points_ = set_points;
@@ -190,13 +195,17 @@ double CascadeController::update_motion_loops(std::int32_t position_actual, doub
                                     g.velocity_p_As_per_rad, g.velocity_i_A_per_rad, dt);
       break;
     }
-    case cia402::Mode::cyclic_sync_velocity:
-      velocity_demand_radps_ = std::clamp(
-          (static_cast<double>(set_points_.target_velocity) + set_points_.velocity_offset) * radps_per_velocity_unit_,
-          -config_.max_motor_speed_radps, config_.max_motor_speed_radps);
+    case cia402::Mode::cyclic_sync_velocity: {
+      const double u = static_cast<double>(velocity_tick_) / ticks_.velocity_per_period;
+      const double previous = static_cast<double>(previous_target_velocity_);
+      const double target = static_cast<double>(set_points_.target_velocity);
+      const double demand = config_.interpolate_velocity ? previous + (target - previous) * u : target;
+      velocity_demand_radps_ = std::clamp((demand + set_points_.velocity_offset) * radps_per_velocity_unit_,
+                                          -config_.max_motor_speed_radps, config_.max_motor_speed_radps);
       current = velocity_pi_.update(velocity_demand_radps_ - motor_speed_radps, torque_ff_A, current_limit_A,
                                     g.velocity_p_As_per_rad, g.velocity_i_A_per_rad, dt);
       break;
+    }
     case cia402::Mode::cyclic_sync_torque:
       velocity_demand_radps_ = 0.0;
       current = std::clamp((set_points_.target_torque + set_points_.torque_offset) * amperes_per_permille_,

@@ -135,6 +135,11 @@ struct CascadeConfig {
   // (s + b (u - 1/2)) / period goes on smoothly across the SYNC for a constant acceleration. The emulated
   // EPOS4 turns it on (AxisConfig); CiA 402 leaves the choice to the drive (60C0h). EPOS4: verify.
   bool second_order_interpolation = false;
+  // csv: the velocity demand ramps linearly over the period from the previous 60FFh to the new one, as
+  // the position demand does in csp (a target that steps at every SYNC leaves the velocity loop the
+  // same sawtooth). Off: the new target is held for the whole period. The emulated EPOS4 turns it on
+  // (AxisConfig). EPOS4: verify.
+  bool interpolate_velocity = false;
   bool back_emf_feedforward = true;
   // csp: the velocity demand gets the slope of the position demand, (607Ah - previous 607Ah) / period,
   // times this factor, as the EPOS4's position controller adds its "feed-forward velocity" (30A1h:04,
@@ -215,6 +220,7 @@ class CascadeController {
   bool active_ = false;
   std::int64_t previous_target_ = 0;
   double previous_step_ = 0.0;  // the last period's target step (increments)
+  std::int32_t previous_target_velocity_ = 0;  // csv: the last period's 60FFh
   int velocity_tick_ = 0;
   PiController velocity_pi_;
   PiController current_pi_;

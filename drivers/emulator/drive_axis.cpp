@@ -16,6 +16,7 @@ CascadeConfig cascade_config(const AxisConfig& config) {
   c.following_error = config.following_error;
   c.interpolate_position = config.interpolate_position;
   c.second_order_interpolation = config.second_order_interpolation;
+  c.interpolate_velocity = config.interpolate_velocity;
   c.back_emf_feedforward = config.back_emf_feedforward;
   c.demand_velocity_feedforward = config.demand_velocity_feedforward;
   return c;

@@ -53,6 +53,7 @@ struct AxisConfig {
   double max_motor_speed_radps = 0.0;
   bool interpolate_position = true;   // CascadeConfig::interpolate_position
   bool second_order_interpolation = true;  // CascadeConfig::second_order_interpolation (the emulated EPOS4's)
+  bool interpolate_velocity = true;        // CascadeConfig::interpolate_velocity (the emulated EPOS4's)
   bool back_emf_feedforward = true;   // CascadeConfig::back_emf_feedforward
   double demand_velocity_feedforward = 0.0;  // CascadeConfig::demand_velocity_feedforward
 };

@@ -1,171 +1,235 @@
 #!/usr/bin/env python3
-"""Writes scenarios/acceptance_gait.yaml: a treadmill gait whose stance is kinematically consistent.
+"""Writes the shipped gaits: published normal gait on a hip-motion bench over a treadmill.
 
     python3 scenarios/generators/acceptance_gait.py > scenarios/acceptance_gait.yaml
-    python3 scenarios/generators/acceptance_gait.py --cycle-s 1.6 --load-kg 10 --cycles 3
+    python3 scenarios/generators/acceptance_gait.py --cycle-s 1.1 --name natural_gait > scenarios/natural_gait.yaml
+    python3 scenarios/generators/acceptance_gait.py --cycle-s 1.2 --load-kg 10 --cycles 3 --report
 
-Why generated: on a hip-motion bench over a treadmill the foot in stance is held by the belt. A gait
-drawn from textbook angle curves moves the foot at a speed that is not the belt's, so the position
-controlled joints fight the ground through friction (tens of N at the sole, a lever of ~0.9 m to the
-knee), and the DCX 35 L drives (~22 N m at the knee when driving) saturate and trip their
-following-error window. So the stance here is solved, not drawn:
+The angles are published data, not drawn: thigh (hip flexion minus pelvis tilt), knee and ankle follow
+the mean of 24 young adults walking on a treadmill at their comfortable speed (Fukuchi, Fukuchi and
+Duarte 2018, PeerJ 6:e4640; fukuchi2018_t05.py says how the means were made) over the whole stride,
+time-scaled to the cycle: 1.4 s (86 steps/min) for the acceptance gait, the fastest cadence at which
+the shipped drives pass every check (figures below), and 1.1 s (109 steps/min, the able-bodied
+subjects' cadence at their 1.24 m/s) for natural_gait.yaml, which shows what they cannot do yet.
+Only the bench's hip translation is solved, so that the foot in stance moves with the belt:
 
-  - the knee follows a smooth periodic spline through a few anchors (3 deg at heel strike, ~10 deg of
-    stance flexion, 45 deg in swing);
-  - foot pitch: 20 deg toe-up at heel strike, rolled flat over the first 10 % of the cycle (heel
-    rocker), flat to 45 %;
-  - the thigh angle at each instant of stance is solved so that the heel moves backward at exactly the
-    belt speed (heel at +0.30 m at heel strike, -0.25 m at 45 %: that fixes the belt speed);
-  - ankle_pf = thigh - knee - pitch, and the hip height y_m puts the sole on the ground;
-  - the foot leaves the ground flat at 45 % (the weight comes off between 35 and 45 %); the swing
-    joins the end of stance to its start by cubic Hermite segments that match slopes, with a bump in
-    y_m for toe clearance and the ankle dorsiflexed by up to 8 deg;
-  - the heel comes down at LAND_MPS (0.1 m/s, within the 0.1-0.3 m/s of a normal heel strike) with its
-    horizontal speed already the belt's: the terminal-swing clearance term is smooth (finite slope) at
-    heel strike. (It used to be 0.02 sin(pi u)^0.5 u^3, whose slope is infinite at u = 1: the hip path
-    dropped 3.3 mm in the last 0.5 % of the cycle, the via-point spline smeared that into a kink, the
-    heel hit at 0.36 m/s (1.8 s cycle; 0.6 m/s at 1.1 s), bounced off for 25 ms and saturated knee and
-    ankle_pf at heel strike);
+  - stance from heel strike (0 %) to toe-off (TOE_OFF): the foot pivots on its heel sphere while it is
+    toe-up (pitch = thigh - knee - ankle_pf > 0), then on its toe-ball sphere; the pivot's centre moves
+    backward at exactly the belt speed at the height of a sphere resting on the ground, and the hip is
+    put where the published angles then place it (x_m, y_m);
+  - the belt speed is the one that brings the hip back to where it was at heel strike by toe-off (a
+    treadmill walker stays in place): it comes out of the data and the leg's geometry (~1.26 m/s at
+    1.1 s, against the subjects' 1.24 m/s);
+  - swing: hip x and y join toe-off to heel strike by cubic Hermite segments matching the slopes; y
+    gets a bump (SWING_LIFT_M) because this leg's shank plus sole is longer than the subjects', so the
+    published swing would drag the toe over the belt; in terminal swing the heel comes down at LAND_MPS;
   - in swing (weight fraction 0) the bench's axis spring sags under the leg's weight, m_leg g / k =
-    4.42 kg x 9.81 / 2e4 N/m = 2.2 mm (plant-model.md defaults): y_m is raised by that much there, so
-    that the heel does not touch early and drag on the belt (blended out over the first 3 % of stance,
-    back in over the last 7 %);
+    4.42 kg x 9.81 / 2e4 N/m = 2.2 mm (plant-model.md defaults): y_m is raised by that much there;
+  - the bench's load rests on the leg from 8 % to 40 % of the cycle and is lifted off by 55 %, before
+    the toe leaves (the other leg takes the weight in a walker; here the bench's axis does);
   - ankle_ie is held at 0 in stance (an inversion move under load scrubs the sole sideways) and makes
     a 3 deg excursion in swing.
-Every path is then sampled every 2.5 % of the cycle as via-points of the scenario's periodic spline.
+Every path is sampled every 2.5 % of the cycle as via-points of the scenario's periodic spline.
+`--report` prints what the solution looks like (hip excursion, clearance, speeds) instead of YAML.
 
-Checked (re-run both after a change): `legbench plant` on the result (all drives PASS), and
-`legbench run` on it in lockstep (PASS; the largest following error 0.008 / 0.024 / 0.002 deg, one
-contact per stance, heel strike at phase -0.003, the heel moves < 2 mm on the belt while loaded,
-vertical force peak ~200 N at foot flat; the knee touches its current limit for a few ms there).
+Measured (2026-12-18, lockstep, 10 cycles, emulated drives with the drive data's 25 A output current
+limit at knee and ankle_pf, the model check with the hip robot's measured position): every cadence
+completes with following errors < 0.02 deg and stance force peaks of 126-241 N; the verdict:
 
-Natural cadence (1.0-1.2 s) does not fit the shipped drive data, whatever this generator does: with
-the drives' rotor + gearhead inertia reflected through N = 120.6 (0.167 kg m^2 at knee and ankle_pf)
-the free swing alone needs ~55 N m at the knee at 1.1 s (knee_deg below) and the heel rocker ~25-30
-N m at ankle_pf, against ~22 N m (driving) / ~41 N m (braking) at the emulated drives' current limit
-of 2 x 4.26 A. Measured with this generator, 10 cycles, shipped drive data: at 1.1 and 1.2 s the knee
-trips on following error in mid-swing (2.5 / 2.2 deg at 76 % of the cycle, on its current limit);
-`legbench plant` at 1.1 s: knee RMS motor torque 0.120 N m = nominal (FAIL) before any reflected
-inertia or contact. With the emulator's current limit raised to 4 x 4.26 A (an experiment, not
-shipped) 1.1 s completes but the knee's RMS current is 1.18 x nominal (1.04 at 1.2 s), 30-65 % of it
-in the first 20 % of stance, where at these cadences the hip path's vertical acceleration right
-after heel strike falls below -g and the foot bounces (stance force 356-437 N).
+    stride s   knee duty  (stance / swing part)   knee residual RMS N m (limit 0.5)   verdict
+    1.1        1.25       (0.75 / 1.03)           0.80                                FAIL (duty, residual)
+    1.2        1.06       (0.68 / 0.83)           0.64                                FAIL (duty, residual)
+    1.3        0.93       (0.60 / 0.73)           0.55                                FAIL (residual)
+    1.4        0.83       (0.58 / 0.61)           0.47                                PASS
+    1.6        0.70       (0.55 / 0.44)           0.35                                PASS
+
+  - motor_duty_knee: the knee motor's RMS torque over the run against its nominal torque. The swing
+    alone needs its full rating at 1.1 s (0.44 of it for the drive's own rotor, 0.167 kg m^2 at the
+    joint): the DCX 35 L knee cannot walk continuously at an able-bodied cadence with this
+    transmission, whose ratio the gearhead's input speed already caps (8000 rpm / 6.65 rad/s = 126).
+  - torque_residual_rms_knee: what is left after the hip's measured motion; a shank 30 % heavier reads
+    0.72 N m at 1.4 s (one cycle), the nominal leg 0.39 (one cycle) / 0.47 (ten).
 """
 import argparse
 import sys
-from math import cos, degrees, pi, radians, sin
+from math import degrees, radians
 
+import fukuchi2018_t05 as published
 from gait_paths import (SAMPLES, cubic_rest_text, eased, hermite, periodic_spline, rotated, via_points,
                         weight_via_points)
 from leg_kinematics_2d import SPHERE_RADIUS_M, contact_sphere_centres
 
 GROUND_Y_M = -0.946
-HEEL_AT_STRIKE_X_M = 0.30
-HEEL_AT_LIFT_X_M = -0.25
-FOOT_FLAT_FROM = 0.10   # cycle fractions
-LIFT_AT = 0.45
-# The scenario's t = 0 is at 70 % of the gait, mid-swing: the daemon brings the leg up to its start pose,
-# and down again after the last cycle, with the foot in the air (9 cm above the belt), never pressed
-# into it by joints that are not powered yet or any more.
-START_PHASE = 0.70
-# The weight-bearing fraction: 0 at heel strike (the axis still holds the hip), 1 from 8 % to 35 %, off
-# again at the lift (45 %); cycle fraction, value.
-WEIGHT_POINTS = [(0.0, 0.0), (0.08, 1.0), (0.35, 1.0), (LIFT_AT, 0.0), (1.0, 0.0)]
+TOE_OFF = 0.61          # cycle fraction where the toe leaves the belt (the data's toe-off: foot pitch ~ -50 deg)
+# The scenario's t = 0 is in mid-swing: the daemon brings the leg up to its start pose, and down again
+# after the last cycle, with the foot in the air, never pressed into the belt by joints that are not
+# powered yet or any more.
+START_PHASE = 0.80
+# The weight-bearing fraction: 0 at heel strike (the axis still holds the hip), 1 from 8 % to 40 %, off
+# again by 55 %; cycle fraction, value.
+WEIGHT_POINTS = [(0.0, 0.0), (0.08, 1.0), (0.40, 1.0), (0.55, 0.0), (1.0, 0.0)]
 LAND_MPS = 0.1          # heel's vertical speed at heel strike
-CLEARANCE_M = 0.44      # u^3 (1 - u)^2 x this: ~7 mm of heel clearance at 90 % of the cycle, 0 at strike
+MID_SWING = 0.82       # cycle fraction: the hip's highest point in swing (a walker's pelvis: the other leg's mid-stance)
+SWING_CLEARANCE_M = 0.01  # the least height of the sole over the belt in swing, 5 % after toe-off to CLEAR_UNTIL
+CLEAR_UNTIL = 0.92     # from here the heel comes down to land
 AXIS_SAG_M = 4.42 * 9.81 / 2e4  # the axis spring under the leg in swing: m_leg g / k (plant-model.md defaults)
-SAG_OUT, SAG_IN = 0.03, 0.07    # cycle fractions: blended out after heel strike, in again before the lift
+SAG_OUT, SAG_IN = 0.03, 0.07    # cycle fractions: blended out after heel strike, in again before the load comes off
+UNLOAD_AT = WEIGHT_POINTS[3][0]
 
 
-KNEE_DEG = periodic_spline([0, 0.12, 0.45, 0.60, 0.72, 0.86], [3, 9, 5, 20, 45, 20], 1.0)
+def published_curve(values):
+    """A periodic spline over the cycle fraction through the data's 0..99 % points (100 % = 0 %)."""
+    return periodic_spline([i / 100 for i in range(100)], values[:100], 1.0)
 
 
-def foot_pitch_deg(phase):
-    if phase <= FOOT_FLAT_FROM:  # heel rocker: 20 deg toe-up rolled flat, cosine-eased
-        return 20 * (1 - (1 - cos(pi * phase / FOOT_FLAT_FROM)) / 2)
-    return 0.0
+THIGH_DEG = published_curve([h - p for h, p in zip(published.HIP_FLEXION_DEG, published.PELVIS_TILT_DEG)])
+KNEE_DEG = published_curve(published.KNEE_FLEXION_DEG)
+ANKLE_PF_DEG = published_curve([-d for d in published.ANKLE_DORSIFLEXION_DEG])  # the leg's + = plantarflexion
 
 
 def axis_sag_m(phase):
     """How much higher y_m is than the hip is meant to be: the axis's sag in swing, none in stance."""
-    if phase >= LIFT_AT:
+    if phase >= UNLOAD_AT:
         return AXIS_SAG_M
-    stance = eased(phase / SAG_OUT) if phase < LIFT_AT - SAG_IN else eased((LIFT_AT - phase) / SAG_IN)
+    stance = eased(phase / SAG_OUT) if phase < UNLOAD_AT - SAG_IN else eased((UNLOAD_AT - phase) / SAG_IN)
     return AXIS_SAG_M * (1 - stance)
 
 
-def solve_thigh_rad(phase, heel_x_m):
-    """The thigh angle that puts the heel sphere at heel_x_m (the heel moves forward with the thigh)."""
-    knee, pitch = radians(KNEE_DEG(phase)), radians(foot_pitch_deg(phase))
-    lo, hi = radians(-30), radians(40)
-    for _ in range(80):
-        mid = (lo + hi) / 2
-        heel, _ = contact_sphere_centres(mid, knee, mid - knee - pitch)
-        if heel[0] > heel_x_m:
-            hi = mid
-        else:
-            lo = mid
-    return (lo + hi) / 2
+def angles_rad(phase):
+    return radians(THIGH_DEG(phase)), radians(KNEE_DEG(phase)), radians(ANKLE_PF_DEG(phase))
+
+
+def pitch_deg(phase):
+    thigh, knee, ankle_pf = angles_rad(phase)
+    return degrees(thigh - knee - ankle_pf)
+
+
+def clearance_m(phase, hip_x_m, hip_y_m):
+    """The lower contact sphere's height over the belt (negative: in it)."""
+    heel, toe = contact_sphere_centres(*angles_rad(phase), (hip_x_m, hip_y_m))
+    return min(heel[1], toe[1]) - SPHERE_RADIUS_M - GROUND_Y_M
+
+
+def pivot_relative_to_hip(phase):
+    """(index, (x, y)): the pivot sphere (0 heel, 1 toe) and its centre with the hip at the origin."""
+    spheres = contact_sphere_centres(*angles_rad(phase))
+    index = 0 if pitch_deg(phase) >= 0 else 1
+    return index, spheres[index]
+
+
+def stance_hip(cycle_s, belt_mps):
+    """Hip (x, y) at samples 0..toe-off, hip x = 0 at heel strike: the pivot sphere rolls on the belt
+    without slipping (its centre moves at the belt's speed less r times the foot's pitch rate)."""
+    lift = int(TOE_OFF * SAMPLES)
+    dt = cycle_s / SAMPLES
+    index, rel = pivot_relative_to_hip(0.0)
+    pivot_x = rel[0]
+    hips = []
+    for i in range(lift + 1):
+        phase = i / SAMPLES
+        new_index, rel = pivot_relative_to_hip(phase)
+        if i > 0:
+            previous = (i - 1) / SAMPLES
+            if new_index != index:  # the foot rolls onto the other sphere: where the leg had it a sample ago
+                pivot_x = hips[-1][0] + contact_sphere_centres(*angles_rad(previous))[new_index][0]
+                index = new_index
+            pivot_x -= belt_mps * dt + SPHERE_RADIUS_M * radians(pitch_deg(phase) - pitch_deg(previous))
+        hips.append((pivot_x - rel[0], GROUND_Y_M + SPHERE_RADIUS_M - rel[1]))
+    return hips
 
 
 def build(cycle_s):
-    belt_mps = (HEEL_AT_STRIKE_X_M - HEEL_AT_LIFT_X_M) / (LIFT_AT * cycle_s)
-    lift = int(LIFT_AT * SAMPLES)
-    stance = []  # (thigh_deg, ankle_pf_deg, hip_y_m) at samples 0..lift
-    for i in range(lift + 1):
-        phase = i / SAMPLES
-        thigh = solve_thigh_rad(phase, HEEL_AT_STRIKE_X_M - belt_mps * phase * cycle_s)
-        knee = radians(KNEE_DEG(phase))
-        ankle_pf = thigh - knee - radians(foot_pitch_deg(phase))
-        heel, toe = contact_sphere_centres(thigh, knee, ankle_pf)
-        sole_y = min(heel[1], toe[1]) - SPHERE_RADIUS_M
-        stance.append((degrees(thigh), degrees(ankle_pf), GROUND_Y_M - sole_y))
+    # hip x at toe-off is linear in the belt speed: find the speed that brings it back to 0
+    a = stance_hip(cycle_s, 0.0)[-1][0]
+    b = stance_hip(cycle_s, 1.0)[-1][0]
+    belt_mps = a / (a - b)
+    hips = stance_hip(cycle_s, belt_mps)
+    lift = len(hips) - 1
 
     def slope(column, i):  # per cycle fraction
-        return (stance[i][column] - stance[i - 1][column]) * SAMPLES
+        return (hips[i][column] - hips[i - 1][column]) * SAMPLES
 
-    def swing(column, phase, bump):
-        u = (phase - LIFT_AT) / (1 - LIFT_AT)
-        value = hermite(stance[lift][column], slope(column, lift), stance[0][column], slope(column, 1),
-                        u, 1 - LIFT_AT) + bump * sin(pi * u) ** 2
-        if column == 2:  # hip height: ~7 mm of heel clearance in terminal swing, landing at LAND_MPS
-            value += CLEARANCE_M * u ** 3 * (1 - u) ** 2 + LAND_MPS * cycle_s * (1 - LIFT_AT) * (1 - u) * u ** 6
-        return value
+    def swing_x(phase):
+        u = (phase - TOE_OFF) / (1 - TOE_OFF)
+        return hermite(hips[lift][0], slope(0, lift), hips[0][0], slope(0, 1), u, 1 - TOE_OFF)
 
-    samples = []  # (t_s, knee_deg, thigh_deg, ankle_pf_deg, hip_y_m)
+    def swing_y(phase, top_m):
+        """Toe-off to the swing's top (MID_SWING, level) to heel strike, slopes matched; the heel lands at LAND_MPS."""
+        if phase <= MID_SWING:
+            u = (phase - TOE_OFF) / (MID_SWING - TOE_OFF)
+            return hermite(hips[lift][1], slope(1, lift), top_m, 0.0, u, MID_SWING - TOE_OFF)
+        u = (phase - MID_SWING) / (1 - MID_SWING)
+        return (hermite(top_m, 0.0, hips[0][1], slope(1, 1), u, 1 - MID_SWING) +
+                LAND_MPS * cycle_s * (1 - MID_SWING) * (1 - u) * u ** 6)
+
+    def least_clearance_m(top_m):
+        return min(clearance_m(phase, swing_x(phase), swing_y(phase, top_m))
+                   for phase in [i / SAMPLES for i in range(lift + 10, int(CLEAR_UNTIL * SAMPLES))])
+
+    lo, hi = -0.1, 0.1  # the swing's top: the lowest that keeps SWING_CLEARANCE_M over the belt
+    for _ in range(40):
+        mid = (lo + hi) / 2
+        lo, hi = (lo, mid) if least_clearance_m(mid) >= SWING_CLEARANCE_M else (mid, hi)
+    top_m = hi
+
+    samples = []  # (t_s, knee_deg, thigh_deg, ankle_pf_deg, hip_x_m, hip_y_m)
     for i in range(SAMPLES):
         phase = i / SAMPLES
-        if i <= lift:
-            thigh, ankle_pf, hip_y = stance[i]
-        else:
-            thigh, ankle_pf, hip_y = swing(0, phase, 0.0), swing(1, phase, -8.0), swing(2, phase, 0.14)
-        samples.append((phase * cycle_s, KNEE_DEG(phase), thigh, ankle_pf, hip_y + axis_sag_m(phase)))
+        hip_x, hip_y = hips[i] if i <= lift else (swing_x(phase), swing_y(phase, top_m))
+        samples.append((phase * cycle_s, KNEE_DEG(phase), THIGH_DEG(phase), ANKLE_PF_DEG(phase), hip_x,
+                        hip_y + axis_sag_m(phase)))
     return samples, belt_mps
 
 
+def report(samples, belt_mps, cycle_s):
+    lift = int(TOE_OFF * SAMPLES)
+    xs = [s[4] for s in samples]
+    ys = [s[5] - axis_sag_m(i / SAMPLES) for i, s in enumerate(samples)]
+    clearance = [(clearance_m(i / SAMPLES, xs[i], ys[i]), i / SAMPLES) for i in range(lift + 1, SAMPLES)]
+    low = min(c for c in clearance if lift + 10 <= c[1] * SAMPLES < CLEAR_UNTIL * SAMPLES)
+    first = min(c for c in clearance if c[1] * SAMPLES < lift + 10)
+    landing = min(c for c in clearance if c[1] >= CLEAR_UNTIL)
+    print(f"cycle {cycle_s:g} s, belt {belt_mps:.3f} m/s, toe-off at {TOE_OFF:g}")
+    print(f"hip x: {min(xs) * 1e3:.1f} .. {max(xs) * 1e3:.1f} mm; hip y: {min(ys) * 1e3:.1f} .. {max(ys) * 1e3:.1f} mm")
+    print(f"least swing clearance {low[0] * 1e3:.1f} mm at {low[1]:.3f} (5 % after toe-off to {CLEAR_UNTIL:g});"
+          f" {first[0] * 1e3:.1f} mm just after toe-off, {landing[0] * 1e3:.1f} mm in the landing (at {landing[1]:.3f})")
+    pitches = [pitch_deg(i / SAMPLES) for i in range(SAMPLES)]
+    print(f"foot pitch at heel strike {pitches[0]:.1f} deg, at toe-off {pitches[lift]:.1f} deg")
+
+
 # ankle_ie, deg: 0 in stance, a 3 deg excursion in swing.
-IE_POINTS = [(0.0, 0.0), (0.55, 0.0), (0.75, 3.0), (0.95, 0.0), (1.0, 0.0)]
+IE_POINTS = [(0.0, 0.0), (TOE_OFF, 0.0), (0.78, 3.0), (0.95, 0.0), (1.0, 0.0)]
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--cycle-s", type=float, default=1.8)
+    parser.add_argument("--cycle-s", type=float, default=1.4)
+    parser.add_argument("--name", default="acceptance_gait", help="the scenario's name")
     parser.add_argument("--load-kg", type=float, default=5.0)
-    parser.add_argument("--cycles", type=int, default=5)
+    parser.add_argument("--cycles", type=int, default=10)
     parser.add_argument("--start-phase", type=float, default=START_PHASE,
                         help="where in the gait (0 = heel strike) the scenario's cycle starts")
+    parser.add_argument("--report", action="store_true", help="print the solution's figures, not the scenario")
     args = parser.parse_args()
     T = args.cycle_s
     samples, belt_mps = build(T)
+    if args.report:
+        report(samples, belt_mps, T)
+        return
     samples = rotated(samples, args.start_phase, T)
     ie_text = cubic_rest_text(IE_POINTS, args.start_phase, T)
-    sys.stdout.write(f"""# The acceptance gait: a treadmill walk on a hip-motion bench, stance on heel and toe, {args.load_kg:g} kg of
-# the bench's load on the leg in stance. The cycle starts mid-swing ({args.start_phase:g} of the gait; heel strike at
-# t = {((1 - args.start_phase) % 1.0) * T:.4g} s). GENERATED by scenarios/generators/acceptance_gait.py (its header says
-# how the stance is solved so that the foot moves with the belt); edit the generator, not this file:
-#   python3 scenarios/generators/acceptance_gait.py > scenarios/acceptance_gait.yaml
-# Run: ./legbench plant scenarios/acceptance_gait.yaml --plot out/acceptance_gait.png
-name: acceptance_gait
+    sys.stdout.write(f"""# The acceptance gait: level treadmill walking on a hip-motion bench, {args.cycles} cycles of {T:g} s
+# ({120 / T:.0f} steps/min), {args.load_kg:g} kg of the bench's load on the leg in stance, stance on heel and toe.
+# Thigh, knee and ankle angles: published normal gait, the mean of 24 young adults on a treadmill at
+# their comfortable speed: Fukuchi CA, Fukuchi RK, Duarte M (2018), "A public dataset of overground and
+# treadmill walking kinematics and kinetics in healthy individuals", PeerJ 6:e4640,
+# doi:10.7717/peerj.4640; data doi:10.6084/m9.figshare.5722711 (CC BY 4.0), files WBDS01-24walkT05ang.
+# The hip's path is solved so that the foot moves with the belt in stance. The cycle starts in swing
+# ({args.start_phase:g} of the gait; heel strike at t = {((1 - args.start_phase) % 1.0) * T:.4g} s).
+# GENERATED by scenarios/generators/acceptance_gait.py; edit the generator, not this file:
+#   python3 scenarios/generators/acceptance_gait.py{"" if args.name == "acceptance_gait" else f" --cycle-s {T:g} --name {args.name}"} > scenarios/{args.name}.yaml
+# Run: ./legbench plant scenarios/{args.name}.yaml --plot out/{args.name}.png
+name: {args.name}
 cycle_s: {T:g}
 cycles: {args.cycles}
 sample_period_s: 0.001
@@ -178,15 +242,15 @@ trajectory:
 hip:
   mode: loaded
   load_mass_kg: {args.load_kg:g}
-  x_m:       [[0, 0], [{T:g}, 0]]
-  y_m:       {{mode: periodic_spline, points: {via_points(samples, 4, T)}}}
+  x_m:       {{mode: periodic_spline, points: {via_points(samples, 4, T)}}}
+  y_m:       {{mode: periodic_spline, points: {via_points(samples, 5, T)}}}
   thigh_deg: {{mode: periodic_spline, points: {via_points(samples, 2, T)}}}
   weight_fraction: {{mode: cubic_rest, points: {weight_via_points(WEIGHT_POINTS, args.start_phase, T)}}}
 contact:
   ground_y_m: {GROUND_Y_M}
   treadmill_speed_mps: {belt_mps:.4f}
 acceptance:                     # what `legbench run` judges the run by
-  following_error_max_deg: {{knee: 0.5, ankle_pf: 0.5, ankle_ie: 0.25}}   # emulated: 0.008 / 0.024 / 0.002
+  following_error_max_deg: {{knee: 0.5, ankle_pf: 0.5, ankle_ie: 0.25}}
   overruns_max: 0
   wakeup_latency_p999_max_us: 500
   telemetry_loss_max: 0

@@ -258,6 +258,42 @@ TEST_F(RunCommand, NaturalCadenceGaitCompletesAndTracks) {
     ASSERT_NE(c, nullptr) << tracking;
     EXPECT_EQ((*c)["passed"], true) << tracking << ": " << (*c)["measured"];
   }
+
+  // The model check takes the hip's measured motion (the embedded hip robot's encoder, samples.csv's
+  // hip_x_m / hip_y_m): judged again without it (the columns blanked, as from a robot that reports none),
+  // the knee's swing residual is several times the daemon's, the hip's ringing on the loaded axis read as
+  // the leg's torque.
+  const fs::path folder = run_folder(out("n"));
+  std::istringstream in(read_file(folder / "samples.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::stringstream cells(line); std::getline(cells, header.emplace_back(), ',');) {}
+  header.pop_back();
+  const auto x_at = std::find(header.begin(), header.end(), "hip_x_m") - header.begin();
+  ASSERT_LT(static_cast<std::size_t>(x_at + 1), header.size());
+  ASSERT_EQ(header[static_cast<std::size_t>(x_at + 1)], "hip_y_m");
+  std::string blanked = line + "\n";
+  std::size_t measured_rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    for (std::stringstream row(line); std::getline(row, cells.emplace_back(), ',');) {}
+    cells.pop_back();
+    ASSERT_EQ(cells.size(), header.size());
+    if (cells[static_cast<std::size_t>(x_at)] != "nan") ++measured_rows;
+    cells[static_cast<std::size_t>(x_at)] = cells[static_cast<std::size_t>(x_at + 1)] = "nan";
+    for (std::size_t i = 0; i < cells.size(); ++i) blanked += (i == 0 ? "" : ",") + cells[i];
+    blanked += "\n";
+  }
+  EXPECT_GT(measured_rows, 1000u);
+  std::ofstream(folder / "samples.csv") << blanked;
+  const CliRun again = legbench("check " + shell_quote(folder.string()));
+  const std::string key = "torque_residual_rms_knee: measured ";
+  const std::size_t at = again.out.find(key);
+  ASSERT_NE(at, std::string::npos) << again.out << again.err;
+  const double without_hip = std::stod(again.out.substr(at + key.size()));
+  const double with_hip = (*check(report, "torque_residual_rms_knee"))["measured"].get<double>();
+  EXPECT_GT(without_hip, 2.0 * with_hip) << again.out;
 }
 
 // Limits tighter than the run can meet: exit 1 (the run completed and failed a check), the check named.

@@ -112,9 +112,22 @@ class RunModes : public ::testing::Test {
     return run_folder(out(name));
   }
 
+  // The shipped acceptance gait, one cycle, its acceptance limits unchanged, with every joint in `mode`
+  // (the control block's default gains): written into the test's directory.
+  fs::path acceptance_gait_in(const std::string& mode, const std::string& mode_text) {
+    std::string text = read_file(fs::path(LEGBENCH_SOURCE_DIR) / "scenarios/acceptance_gait.yaml");
+    const std::size_t cycles = text.find("\ncycles: ");
+    EXPECT_NE(cycles, std::string::npos);
+    text.replace(cycles, text.find('\n', cycles + 1) - cycles, "\ncycles: 1");
+    text += "control:\n  mode: " + mode_text + "\n";
+    const fs::path scenario = out("acceptance_gait_" + mode + ".yaml");
+    std::ofstream(scenario) << text;
+    return scenario;
+  }
+
   // The acceptance run of one mode on every joint: passes, its tracking within the limits and printed.
   fs::path passes_in(const std::string& mode, int mode_value, const std::string& mode_name) {
-    const fs::path folder = run("tests/data/scenarios/acceptance_gait_" + mode + ".yaml", mode);
+    const fs::path folder = run(shell_quote(acceptance_gait_in(mode, mode).string()), mode);
     const nlohmann::json report = nlohmann::json::parse(read_file(folder / "summary.json"));
     EXPECT_EQ(report["verdict"]["passed"], true) << report["verdict"].dump(2);
     EXPECT_TRUE(report["stop"].is_null()) << report["stop"].dump();
@@ -162,13 +175,8 @@ TEST_F(RunModes, TheAcceptanceGaitPassesInCsvAndInCstWithTheSameReference) {
 }
 
 TEST_F(RunModes, AModePerJoint) {
-  // The cst file with the mode given per joint.
-  const fs::path scenario = out("mixed.yaml");
-  std::string text = read_file(fs::path(LEGBENCH_SOURCE_DIR) / "tests/data/scenarios/acceptance_gait_cst.yaml");
-  const std::size_t at = text.find("  mode: cst");
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, std::string("  mode: cst").size(), "  mode: {knee: cst, ankle_pf: csv, ankle_ie: csp}");
-  std::ofstream(scenario) << text;
+  // The mode given per joint.
+  const fs::path scenario = acceptance_gait_in("mixed", "{knee: cst, ankle_pf: csv, ankle_ie: csp}");
   const fs::path folder = run(shell_quote(scenario.string()), "mixed");
   EXPECT_EQ(mode_written_on_the_bus(folder, 1), 10);
   EXPECT_EQ(mode_written_on_the_bus(folder, 2), 9);

@@ -61,8 +61,9 @@ SoleContact sole_at(const Scenario& scenario, const legbench::plant::LegModel& m
 }
 
 // Through stance (where the bench puts full weight on the leg: weight_fraction 1), with the hip at its
-// scenario path y_m: the sole touches the ground and the heel moves at the belt speed, within the
-// error of resampling the solved paths as via-points (0.7 mm, 2 % when this was written).
+// scenario path: the sole touches the ground and rolls on the belt without slipping (the lowest
+// sphere's centre moves at the belt speed less its radius times the foot's pitch rate: heel rocker,
+// foot flat, then over the toe ball), within the error of resampling the solved paths as via-points.
 TEST(AcceptanceGait, StanceFootRestsOnTheBeltAndMovesWithIt) {
   const Scenario scenario = load_scenario(kSource + "/scenarios/acceptance_gait.yaml");
   ASSERT_TRUE(scenario.contact.has_value());
@@ -84,9 +85,15 @@ TEST(AcceptanceGait, StanceFootRestsOnTheBeltAndMovesWithIt) {
     if (hip.weight_fraction(t) >= 0.999) {
       ++stance_samples;
       const SoleContact next = sole_at(scenario, model, t + kDt);
-      // The lowest sphere: the heel while the foot rolls onto it after heel strike, both once flat.
-      worst_height_m = std::max(worst_height_m, std::abs(std::min(now.heel_m.y(), now.toe_m.y()) - radius - ground));
-      worst_speed_mps = std::max(worst_speed_mps, std::abs((next.heel_m.x() - now.heel_m.x()) / kDt + belt));
+      // The lowest sphere carries the foot: the heel after heel strike, the toe ball after heel-off.
+      const bool on_heel = now.heel_m.y() <= now.toe_m.y();
+      const Eigen::Vector3d& centre = on_heel ? now.heel_m : now.toe_m;
+      const Eigen::Vector3d& centre_next = on_heel ? next.heel_m : next.toe_m;
+      worst_height_m = std::max(worst_height_m, std::abs(centre.y() - radius - ground));
+      const auto pitch = [](const SoleContact& c) { return std::atan2(c.toe_m.y() - c.heel_m.y(), c.toe_m.x() - c.heel_m.x()); };
+      const double pitch_rate = (pitch(next) - pitch(now)) / kDt;
+      const double slip = (centre_next.x() - centre.x()) / kDt + radius * pitch_rate + belt;
+      worst_speed_mps = std::max(worst_speed_mps, std::abs(slip));
     } else if (hip.weight_fraction(t) == 0.0 && hip.weight_fraction(t - margin) == 0.0 &&
                hip.weight_fraction(t + margin) == 0.0) {
       ++swing_samples;

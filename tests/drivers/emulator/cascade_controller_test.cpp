@@ -196,6 +196,39 @@ TEST(CascadeController, CspSecondOrderDemandFollowsTheParabola) {
   }
 }
 
+// csv with velocity interpolation: the demand ramps from the previous 60FFh to the new one over the
+// period (entering csv, the first target at once); without it the target is held.
+TEST(CascadeController, CsvDemandRampsFromThePreviousTarget) {
+  const TickCounts ticks = resolve_timing(LoopTiming{});
+  CascadeConfig config = knee_cascade();
+  config.interpolate_velocity = true;
+  CascadeController c(config, ticks);
+  c.reset(0);
+  SetPoints sp;
+  sp.mode = cia402::Mode::cyclic_sync_velocity;
+  sp.target_velocity = 100;
+  c.begin_period(sp, 0);
+  c.update_motion_loops(0, 0.0, 8.0);
+  const double unit = c.velocity_demand_radps() / 100.0;  // rad/s per velocity unit
+  ASSERT_GT(unit, 0.0);
+  for (int k = 1; k < ticks.velocity_per_period; ++k) c.update_motion_loops(0, 0.0, 8.0);
+  sp.target_velocity = 500;
+  c.begin_period(sp, 0);
+  for (int k = 0; k < ticks.velocity_per_period; ++k) {
+    c.update_motion_loops(0, 0.0, 8.0);
+    EXPECT_NEAR(c.velocity_demand_radps(), (100.0 + 400.0 * k / ticks.velocity_per_period) * unit, 1e-9) << k;
+  }
+  CascadeController held(knee_cascade(), ticks);
+  held.reset(0);
+  sp.target_velocity = 100;
+  held.begin_period(sp, 0);
+  held.update_motion_loops(0, 0.0, 8.0);
+  sp.target_velocity = 500;
+  held.begin_period(sp, 0);
+  held.update_motion_loops(0, 0.0, 8.0);
+  EXPECT_NEAR(held.velocity_demand_radps(), 500.0 * unit, 1e-9);
+}
+
 // Given the window 2000 and the time-out 10 ms (20 velocity ticks of 0.5 ms), when the error leaves the
 // window and stays out, then the fault comes at the 21st tick outside (10 ms after the first); an error
 // that returns inside restarts the count; 0xFFFFFFFF switches the check off.

@@ -14,15 +14,17 @@ subjects' cadence at their 1.24 m/s) for natural_gait.yaml, which shows what the
 Only the bench's hip translation is solved, so that the foot in stance moves with the belt:
 
   - stance from heel strike (0 %) to toe-off (TOE_OFF): the foot pivots on its heel sphere while it is
-    toe-up (pitch = thigh - knee - ankle_pf > 0), then on its toe-ball sphere; the pivot's centre moves
-    backward at exactly the belt speed at the height of a sphere resting on the ground, and the hip is
-    put where the published angles then place it (x_m, y_m);
+    toe-up (pitch = thigh - knee - ankle_pf > 0), then on its toe-ball sphere; the pivot rolls on the
+    belt without slipping (its centre moves backward at the belt speed less its radius times the pitch
+    rate, at the height of a sphere resting on the ground), and the hip is put where the published
+    angles then place it (x_m, y_m);
   - the belt speed is the one that brings the hip back to where it was at heel strike by toe-off (a
-    treadmill walker stays in place): it comes out of the data and the leg's geometry (~1.26 m/s at
+    treadmill walker stays in place): it comes out of the data and the leg's geometry (1.30 m/s at
     1.1 s, against the subjects' 1.24 m/s);
-  - swing: hip x and y join toe-off to heel strike by cubic Hermite segments matching the slopes; y
-    gets a bump (SWING_LIFT_M) because this leg's shank plus sole is longer than the subjects', so the
-    published swing would drag the toe over the belt; in terminal swing the heel comes down at LAND_MPS;
+  - swing: hip x joins toe-off to heel strike by a cubic Hermite segment matching the slopes; hip y
+    goes by two of them through a level top at MID_SWING, the lowest that keeps SWING_CLEARANCE_M under
+    the sole until CLEAR_UNTIL (this leg's shank plus sole is longer than the subjects', so the
+    published swing at a fixed hip would drag the toe over the belt); the heel comes down at LAND_MPS;
   - in swing (weight fraction 0) the bench's axis spring sags under the leg's weight, m_leg g / k =
     4.42 kg x 9.81 / 2e4 N/m = 2.2 mm (plant-model.md defaults): y_m is raised by that much there;
   - the bench's load rests on the leg from 8 % to 40 % of the cycle and is lifted off by 55 %, before

@@ -7,10 +7,36 @@ data set https://doi.org/10.6084/m9.figshare.5722711 (CC BY 4.0). Files WBDSxxwa
 length 0.878 m), barefoot. Each curve: 101 points over the stride, 0 % = heel strike of the side.
 
 Processing (not the authors'): the Z (sagittal) component of each angle; per subject the mean of the
-left and right side, each aligned at its own heel strike; then the mean over the 24 subjects. The means
-were taken from a derived table of these files (EXO-Forge-Studio, src/domain/data/gaitReference.json,
-which documents the same processing) and spot-checked against the raw file of subject 01 (e.g. knee at
-12 %: right 17.27, left 14.28 deg; group mean 15.27 deg). Signs as in the data set: hip and knee
+left and right side, each aligned at its own heel strike; then the mean over the 24 subjects. These
+means are not computed here: the arrays below are copied, value for value, from a derived table of
+these files made by another project (EXO-Forge-Studio, src/domain/data/gaitReference.json, "walk",
+which documents that processing), under its licence (below), and spot-checked against the raw file of
+subject 01 (e.g. knee at 12 %: right 17.27, left 14.28 deg; group mean 15.27 deg). Recomputing them
+from the raw WBDS01-24walkT05ang.txt files (CC BY 4.0) would remove that dependency.
+
+The derived table's licence, as it requires for copies of substantial portions:
+
+    MIT License
+
+    Copyright (c) 2026 EXO Forge Studio contributors
+
+    Permission is hereby granted, free of charge, to any person obtaining a copy
+    of this software and associated documentation files (the "Software"), to deal
+    in the Software without restriction, including without limitation the rights
+    to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
+    copies of the Software, and to permit persons to whom the Software is
+    furnished to do so, subject to the following conditions:
+
+    The above copyright notice and this permission notice shall be included in all
+    copies or substantial portions of the Software.
+
+    THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
+    IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
+    FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL THE
+    AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
+    LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
+    OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN THE
+    SOFTWARE. Signs as in the data set: hip and knee
 flexion positive, ankle dorsiflexion positive, foot angle (the foot segment against the horizontal)
 toe-up positive, pelvis tilt anterior positive.
 """

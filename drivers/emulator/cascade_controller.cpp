@@ -139,7 +139,8 @@ void CascadeController::begin_period(const SetPoints& set_points, std::int32_t p
   if (is_csp) {
     // Entering csp the ramp starts where the motor is; in csp it starts at the last target.
     const std::int64_t previous = was_csp ? static_cast<std::int64_t>(set_points_.target_position) : position_actual;
-    previous_step_ = was_csp ? static_cast<double>(previous - previous_target_) : 0.0;
+    // The bend needs the step before: none in the first period in csp (the ramp is linear there).
+    previous_step_ = was_csp ? std::optional<double>(static_cast<double>(previous - previous_target_)) : std::nullopt;
     previous_target_ = previous;
   }
   const bool was_csv = active_ && set_points_.mode == cia402::Mode::cyclic_sync_velocity;
@@ -178,7 +179,10 @@ double CascadeController::update_motion_loops(std::int32_t position_actual, doub
       const std::int64_t target = set_points_.target_position;
       const double step = static_cast<double>(target - previous_target_);
       const double u = static_cast<double>(velocity_tick_) / ticks_.velocity_per_period;
-      const double bend = config_.second_order_interpolation ? step - previous_step_ : 0.0;  // acceleration x period^2
+      // acceleration x period^2; nothing to bend when the target is held or there is one step only
+      const double bend = config_.interpolate_position && config_.second_order_interpolation && previous_step_
+                              ? step - *previous_step_
+                              : 0.0;
       position_demand_ = config_.interpolate_position
                              ? static_cast<double>(previous_target_) + step * u + 0.5 * bend * (u * u - u)
                              : static_cast<double>(target);

@@ -35,6 +35,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "drivers/cia402/drive_units.h"
 #include "drivers/cia402/modes.h"
@@ -219,7 +220,7 @@ class CascadeController {
   SetPoints set_points_;
   bool active_ = false;
   std::int64_t previous_target_ = 0;
-  double previous_step_ = 0.0;  // the last period's target step (increments)
+  std::optional<double> previous_step_;  // csp: the last period's target step (increments), once there is one
   std::int32_t previous_target_velocity_ = 0;  // csv: the last period's 60FFh
   int velocity_tick_ = 0;
   PiController velocity_pi_;

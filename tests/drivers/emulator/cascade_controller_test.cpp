@@ -179,9 +179,14 @@ TEST(CascadeController, CspSecondOrderDemandFollowsTheParabola) {
     c.begin_period(sp, 0);
     for (int k = 0; k < ticks.velocity_per_period; ++k) {
       c.update_motion_loops(0, 0.0, 8.0);
-      if (period < 2) continue;  // the first period has no previous step to bend with
-      // The parabola through the last three targets (the steps grow by 100 each period).
       const double u = k / n;
+      if (period == 1) {
+        // Entering csp there is no step before to bend with: the first period's ramp is linear.
+        EXPECT_NEAR(c.position_demand_increments(), 100.0 * u, 1e-9) << k;
+        EXPECT_NEAR(c.velocity_demand_radps(), 100.0 * rad_per_increment / ticks.period_s, 1e-9) << k;
+        continue;
+      }
+      // The parabola through the last three targets (the steps grow by 100 each period).
       const double prev = static_cast<double>(target - 100 * period);
       const double expected = prev + 100.0 * period * u + 0.5 * 100.0 * (u * u - u);
       EXPECT_NEAR(c.position_demand_increments(), expected, 1e-9) << period << " " << k;

@@ -27,8 +27,10 @@ double linkage_ratio(const LinkageParameters& linkage) {
 
 double total_ratio(const DriveParameters& drive) { return drive.gearhead.ratio * linkage_ratio(drive.linkage); }
 
+double factory_output_current_limit_A(const MotorParameters& motor) { return 2.0 * motor.nominal_current_A; }
+
 double output_current_limit_A(const DriveParameters& drive) {
-  return drive.output_current_limit_A > 0.0 ? drive.output_current_limit_A : 2.0 * drive.motor.nominal_current_A;
+  return drive.output_current_limit_A > 0.0 ? drive.output_current_limit_A : factory_output_current_limit_A(drive.motor);
 }
 
 double total_efficiency(const DriveParameters& drive) {

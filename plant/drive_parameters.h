@@ -75,8 +75,9 @@ struct DriveParameters {
   double output_current_limit_A = 0.0;
 };
 
-// The output current limit in force: drive.output_current_limit_A, or twice the nominal current when
-// it is 0 (the EPOS4's factory setting).
+// The EPOS4's factory output current limit for a motor: twice its nominal current.
+double factory_output_current_limit_A(const MotorParameters& motor);
+// The output current limit in force: drive.output_current_limit_A, or the factory one when it is 0.
 double output_current_limit_A(const DriveParameters& drive);
 
 // In joint order (knee, ankle_pf, ankle_ie).

@@ -106,6 +106,8 @@ json to_json(const Received<telemetry::ContactSample>& s) {
   out["run_time_ns"] = s.sample.run_time_ns;
   out["heel_force_N"] = s.sample.heel_force_N;
   out["toe_force_N"] = s.sample.toe_force_N;
+  out["hip_measured"] = s.sample.hip_measured;
+  out["hip_position_m"] = s.sample.hip_position_m;
   return out;
 }
 
@@ -196,7 +198,11 @@ json json_schema(Topic topic) {
     }
     case Topic::contact:
       return with_header(
-          {{"run_time_ns", integer()}, {"heel_force_N", array_of(number())}, {"toe_force_N", array_of(number())}});
+          {{"run_time_ns", integer()},
+           {"heel_force_N", array_of(number())},
+           {"toe_force_N", array_of(number())},
+           {"hip_measured", {{"type", "boolean"}}},
+           {"hip_position_m", array_of(number())}});
     case Topic::event:
       return with_header({{"run_time_ns", integer()},
                           {"severity", {{"type", "string"}, {"enum", {"info", "warning", "fault"}}}},

@@ -12,7 +12,7 @@
 //   torque_residual_peak_<joint>  its largest |value|, N m
 //   torque_residual_fraction_<joint>  the RMS over the peak reported torque (model_check.h); both
 //                                 only when the model check ran (a recording with the gait in it)
-//   motor_duty_<joint>            RMS motor torque over the run / nominal torque (thermal load)
+//   motor_duty_<joint>            RMS motor torque over the run / max. continuous torque (recorded_statistics.h)
 //   drive_temperature_<joint>     the highest motor (winding) temperature the drive reported over the run
 //                                 (3201h:02 by SDO, bench/run/temperature_poll.h), degC; fails as "not
 //                                 read" (measured 0) when the drive never answered; only when the

@@ -510,7 +510,11 @@ void BenchLoop::record_cycle(const loop::CycleTiming& timing, double compute_us)
       row.heel_force_N[i] = latest_contact_.heel_force_N[i];
       row.toe_force_N[i] = latest_contact_.toe_force_N[i];
     }
-    if (latest_contact_.hip_measured) row.hip_position_m = latest_contact_.hip_position_m;
+    // Only this row's own reading: in real time a late sample leaves the previous one in place, which a
+    // fit through the rows would read as the hip stopping (the model check skips windows with a gap).
+    if (latest_contact_.hip_measured && latest_contact_.run_time_ns == std::llround(row.run_time_s * 1e9)) {
+      row.hip_position_m = latest_contact_.hip_position_m;
+    }
   }
   row.wakeup_latency_us = static_cast<double>(timing.latency_ns) * 1e-3;
   row.compute_us = compute_us;

@@ -61,6 +61,8 @@ master::DriveConfig drive_config(const config::BenchConfig& bench, const config:
   }
   config.following_error_window_rad = bench.limits.following_error_window_rad;
   config.max_speed_radps = plant::drive_speed_limit_radps(drive) / plant::total_ratio(drive);
+  // The drive data's output current limit, when it gives one (else the drive keeps its own).
+  config.output_current_limit_A = drive.output_current_limit_A;
   return config;
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // The acceptance statistics taken from the run's recording after the run (samples.csv read back as a
 // SamplesTable) rather than in the loop, because they need the whole run or the plant's forces:
-//   motor duty      per joint, the RMS of the motor torque over the run (the reported 6077h: the
-//                   <joint>_torque_Nm column / N) over the motor's nominal (max. continuous) torque:
-//                   the thermal load of the run, 1 = the motor's rating
+//   motor duty      per joint, the RMS of the motor torque over the run (the reported 6077h, k_M times
+//                   each period's mean current: the <joint>_torque_Nm column / N) over the motor's max.
+//                   continuous torque (its data sheet's rating, k_M (I_N - I_0)): 1 = the rating. The
+//                   current ripple within a period heats the winding too and is not in it; the drive
+//                   temperature check (the emulator's winding model, 3201h:02) is the one that sees it
 //   stance force    the peak vertical ground force on the sole (heel + toe) over the gait, when the
 //                   recording has the contact forces (emulated runs, a force plate)
 //   drive temperature  per joint, the highest of the drive's winding temperature 3201h:02 as the loop

@@ -68,6 +68,7 @@ AxisConfig make_axis_config(const plant::DriveParameters& drive, double joint_lo
 struct AxisCommand {
   bool enabled = false;  // power stage on (CiA 402 Operation enabled)
   SetPoints set_points;
+  double output_current_limit_A = 0.0;  // 3001h:02 as the object dictionary holds it; 0 = the motor config's
 };
 
 struct AxisFaults {

@@ -28,6 +28,9 @@ EmulatedDriveConfig drive_config(const plant::DriveParameters& drive, const Axis
   config.node = node;
   config.units = axis.units;
   config.rated_current_mA = static_cast<std::uint32_t>(std::lround(drive.motor.nominal_current_A * 1000.0));
+  // As shipped: the factory limit until a master writes the bench's (Cia402Drive::configure).
+  config.output_current_limit_mA =
+      static_cast<std::uint32_t>(std::lround(plant::factory_output_current_limit_A(drive.motor) * 1000.0));
   const double rpm = axis.max_motor_speed_radps * 60.0 / (2.0 * std::numbers::pi);
   config.max_motor_speed = static_cast<std::uint32_t>(std::lround(rpm / axis.units.velocity_unit_rpm));
   config.following_error = axis.following_error;

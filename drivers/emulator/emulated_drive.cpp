@@ -65,6 +65,7 @@ constexpr std::uint8_t kRpdoCommunicationHighestSub = canopen::kPdoEventTimerSub
 constexpr std::uint8_t kTpdoCommunicationHighestSub = canopen::kPdoSyncStartSub;   // 1800h:00 = 6
 constexpr std::uint8_t kInterpolationHighestSub = 2;
 constexpr std::uint8_t kCurrentActualHighestSub = 2;
+constexpr std::uint8_t kMotorDataHighestSub = 2;  // 3001h: :01 nominal current, :02 output current limit (mA)
 // The thermal model's default ambient (motor_model.h, MotorThermalData): 3201h before the first period.
 constexpr double kEmulatedAmbient_C = 25.0;
 
@@ -228,6 +229,10 @@ void EmulatedDrive::build_object_dictionary() {
   s.add(object::kFollowingErrorWindow, rw, config_.following_error.window_increments);
   s.add(object::kFollowingErrorTimeOut, rw, config_.following_error.timeout_ms);
   s.add(object::kMaxTorque, rw, 0, Mappable::rpdo);
+  s.add({cia402::epos4::kMotorNominalCurrent.address.index, od::kHighestSubIndex}, ObjectType::unsigned8, ro,
+        kMotorDataHighestSub);
+  s.add(cia402::epos4::kMotorNominalCurrent, rw, config_.rated_current_mA);
+  s.add(cia402::epos4::kMotorOutputCurrentLimit, rw, config_.output_current_limit_mA);
   s.add(object::kMaxMotorSpeed, rw, config_.max_motor_speed);
   s.add(object::kMotorRatedTorque, ro, static_cast<std::int64_t>(u.rated_torque_Nm * 1000.0 + 0.5));  // mNm
   s.add(object::kHomingMethod, rw, cia402::kHomingOnCurrentPosition);
@@ -611,6 +616,7 @@ AxisCommand EmulatedDrive::sync_begin(nanoseconds now, FrameSink& out) {
     evaluate_fsa();
   }
   AxisCommand command;
+  command.output_current_limit_A = static_cast<double>(store_.get(cia402::epos4::kMotorOutputCurrentLimit.address)) * 1e-3;
   const cia402::State state = fsm_.state;
   const auto mode = cia402::mode_from_raw(static_cast<std::int8_t>(store_.get(slots_.mode_display)))
                         .value_or(cia402::Mode::no_mode);

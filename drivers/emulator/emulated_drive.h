@@ -123,7 +123,8 @@ struct DriveEvent {
 struct EmulatedDriveConfig {
   canopen::NodeId node = 1;
   cia402::DriveUnits units;                   // 6076h rated torque
-  std::uint32_t rated_current_mA = 0;         // 6078h reference (the motor's nominal current)
+  std::uint32_t rated_current_mA = 0;         // 6078h reference (the motor's nominal current); 3001h:01
+  std::uint32_t output_current_limit_mA = 0;  // 3001h:02 default (the EPOS4's factory value: 2 x nominal)
   std::uint32_t max_motor_speed = 0;          // 6080h, velocity units
   FollowingErrorLimits following_error;       // 6065h, 6066h defaults
   std::chrono::nanoseconds interpolation_period{std::chrono::milliseconds{2}};  // 60C2h default

@@ -138,13 +138,15 @@ MotorConfig make_motor_config(const plant::MotorParameters& motor, const MotorTh
   config.inductance_H = motor.terminal_inductance_H;
   config.supply_voltage_V = motor.nominal_voltage_V;
   config.continuous_current_A = motor.nominal_current_A;
-  config.peak_current_A = output_current_limit_A > 0.0 ? output_current_limit_A : 2.0 * motor.nominal_current_A;
+  config.peak_current_A =
+      output_current_limit_A > 0.0 ? output_current_limit_A : plant::factory_output_current_limit_A(motor);
   config.over_current_trip_A = 1.5 * config.peak_current_A;
   config.thermal = derive_thermal_config(motor, thermal);
   return config;
 }
 
-MotorModel::MotorModel(const MotorConfig& config) : config_(config), thermal_(config.thermal) {
+MotorModel::MotorModel(const MotorConfig& config)
+    : config_(config), thermal_(config.thermal), peak_current_A_(config.peak_current_A) {
   const char* what = "motor model";
   require_positive(what, "torque_constant_Nm_per_A", config.torque_constant_Nm_per_A);
   require_positive(what, "resistance_ohm", config.resistance_ohm);
@@ -160,6 +162,10 @@ MotorModel::MotorModel(const MotorConfig& config) : config_(config), thermal_(co
             << config.over_current_trip_A << " A)";
     throw std::invalid_argument(message.str());
   }
+}
+
+void MotorModel::set_peak_current_A(double peak_A) {
+  peak_current_A_ = std::clamp(peak_A, config_.continuous_current_A, config_.over_current_trip_A / 1.5);
 }
 
 void MotorModel::reset() {

@@ -149,7 +149,11 @@ class MotorModel {
   bool derated() const { return derated_; }
   // What the current controller may demand now: the peak limit, or the continuous one while derated
   // (which, at steady state, holds the winding at its limit: that is how the nominal current is defined).
-  double current_limit_A() const { return derated_ ? config_.continuous_current_A : config_.peak_current_A; }
+  double current_limit_A() const { return derated_ ? config_.continuous_current_A : peak_current_A_; }
+  // The output current limit 3001h:02 as the drive's object dictionary holds it now (a master writes
+  // it when it configures the drive); clamped to [continuous, over-current trip / 1.5], the range in
+  // which the over-current flag still means a current the controller did not command.
+  void set_peak_current_A(double peak_A);
   // Latched: |i| exceeded the trip current at the end of some step since the last reset / clear_flags.
   bool over_current() const { return over_current_; }
   void clear_flags() { over_current_ = false; }
@@ -164,6 +168,7 @@ class MotorModel {
   WindingThermalModel thermal_;
   double current_A_ = 0.0;
   double mean_current_A_ = 0.0;
+  double peak_current_A_ = 0.0;  // config_.peak_current_A until set_peak_current_A
   double voltage_V_ = 0.0;
   bool derated_ = false;
   bool over_current_ = false;

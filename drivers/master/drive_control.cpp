@@ -127,6 +127,10 @@ void Cia402Drive::configure() {
   if (config_.max_speed_radps > 0.0) {
     write(object::kMaxMotorSpeed, cia402::velocity_limit_to_drive(units_, config_.max_speed_radps).value);
   }
+  if (config_.output_current_limit_A > 0.0) {
+    write(cia402::epos4::kMotorOutputCurrentLimit,
+          static_cast<std::uint32_t>(std::lround(config_.output_current_limit_A * 1000.0)));
+  }
   write(object::kQuickStopOptionCode, static_cast<std::int16_t>(config_.quick_stop));
   check_mode(config_.mode, batch, true);
   master_.sdo_barrier(node_, [this](const SdoResult& result) {

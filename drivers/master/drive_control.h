@@ -43,6 +43,7 @@ struct DriveConfig {
   double following_error_window_rad = 0.05;  // 6065h; 0 = not written
   double max_torque_Nm = 0.0;                // joint side, 6072h (and RPDO1 in cst); 0 = not written
   double max_speed_radps = 0.0;              // joint side, 6080h; 0 = not written
+  double output_current_limit_A = 0.0;       // EPOS4 3001h:02 (mA on the bus); 0 = not written
   cia402::QuickStopOption quick_stop = cia402::kEpos4DefaultQuickStopOption;  // 605Ah
 };
 

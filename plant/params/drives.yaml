@@ -103,17 +103,18 @@ linkages:
     ratio: 4                               # chosen: 15 : 60 teeth spur pair (reasoning above)
     efficiency: 0.95                       # chosen: one spur mesh, typically 0.95 to 0.98
 
-# output_current_limit_A: the servo amplifier's output current limit (EPOS4 3001h:02), what it drives at
-# most; the emulated drives take it as theirs. On a real EPOS4 set 3001h:02 to it when commissioning
-# (the master does not write it). The EPOS4's factory value, 2 x the nominal current (8.52 A),
-# is ~22 N m at knee and ankle_pf when driving: enough for a slow gait, not for walking at a natural
-# cadence, where the swing (the leg and the drive's rotor, 0.167 kg m^2 reflected at the joint) needs
-# 50-65 N m at the knee for ~50 ms and the heel rocker ~20 N m at the ankle. The motor takes such short
-# peaks (its stall current is ~70 A); the bench's duty check (RMS current over the run) and the drive's
-# thermal protection keep the average at or below the nominal current.
-#   knee, ankle_pf: 25 A (chosen): 0.73 N m at the motor, 25 % headroom under the gearhead's intermittent
-#     11.3 N m (11.3 / (16 x 0.81) = 0.87 N m = 29.8 A at the motor) and under the 30 A peak of an
-#     EPOS4 50/8 (recalled: 8 A continuous, 30 A peak); joint torque ~64 N m driving, ~120 N m braking.
+# output_current_limit_A: the servo amplifier's output current limit (EPOS4 3001h:02), the most it ever
+# drives; the master writes it when it configures the drive (an emulated drive starts at the factory
+# value, as a real one ships). The EPOS4's factory value, 2 x the nominal current (8.52 A), is ~22 N m
+# at knee and ankle_pf when driving: enough for a slow gait, not for walking at a natural cadence, where
+# the swing (the leg and the drive's rotor, 0.167 kg m^2 reflected at the joint) needs 40-65 N m at the
+# knee for tens of milliseconds. The motor takes such short peaks (its stall current is ~70 A); the
+# bench's duty check (RMS motor torque over the run) and the drive's thermal protection keep the average
+# at or below the rating.
+#   knee, ankle_pf: 19 A (chosen): 0.557 N m at the motor. The gearhead's intermittent 11.3 N m bounds
+#     it when the joint back-drives the motor (0.557 x 16 / 0.81 = 11.0 N m at its output: 3 % under);
+#     driving it gives 7.2 N m there (0.557 x 16 x 0.81). At the joint: ~49 N m driving, ~92 N m
+#     braking. Within the 30 A peak of an EPOS4 50/8 (recalled: 8 A continuous, 30 A peak).
 #   ankle_ie: left at the factory 2 x nominal (not written): its gait torques are a few N m.
 drives:
   knee:
@@ -121,13 +122,13 @@ drives:
     gearhead: gp42c_16
     linkage: knee_ball_screw
     encoder: enx16_easy_1024
-    output_current_limit_A: 25             # chosen: short swing peaks at a natural cadence (reasoning above)
+    output_current_limit_A: 19             # chosen: short swing peaks, within the gearhead (reasoning above)
   ankle_pf:
     motor: dcx35l_gb_kl_24v
     gearhead: gp42c_16
     linkage: ankle_pf_ball_screw
     encoder: enx16_easy_1024
-    output_current_limit_A: 25             # chosen: as the knee (reasoning above)
+    output_current_limit_A: 19             # chosen: as the knee (reasoning above)
   ankle_ie:
     motor: dcx35l_gb_kl_24v
     gearhead: gp40_15

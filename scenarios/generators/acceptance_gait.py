@@ -34,12 +34,12 @@ Only the bench's hip translation is solved, so that the foot in stance moves wit
 Every path is sampled every 2.5 % of the cycle as via-points of the scenario's periodic spline.
 `--report` prints what the solution looks like (hip excursion, clearance, speeds) instead of YAML.
 
-Measured (2026-12-18, lockstep, 10 cycles, emulated drives with the drive data's 25 A output current
+Measured (2026-12-18, lockstep, 10 cycles, emulated drives with the drive data's 19 A output current
 limit at knee and ankle_pf, the model check with the hip robot's measured position): every cadence
-completes with following errors < 0.02 deg and stance force peaks of 126-241 N; the verdict:
+completes with following errors < 0.03 deg and stance force peaks of 126-241 N; the verdict:
 
     stride s   knee duty  (stance / swing part)   knee residual RMS N m (limit 0.5)   verdict
-    1.1        1.25       (0.75 / 1.03)           0.80                                FAIL (duty, residual)
+    1.1        1.26       (0.75 / 1.04)           0.80                                FAIL (duty, residual)
     1.2        1.06       (0.68 / 0.83)           0.64                                FAIL (duty, residual)
     1.3        0.93       (0.60 / 0.73)           0.55                                FAIL (residual)
     1.4        0.83       (0.58 / 0.61)           0.47                                PASS

@@ -243,7 +243,8 @@ TEST_F(RunCommand, AnEmulatedLegUnlikeItsModelFailsTheModelCheckWhileItTracks) {
 }
 
 // Walking at a natural cadence (published gait, 1.1 s strides, scenarios/natural_gait.yaml)
-// needs the drive data's 25 A output current limit at the knee (the factory 2 x 4.26 A trips on
+// needs the drive data's 19 A output current limit at the knee, which the daemon writes to 3001h:02 at
+// configure (the emulated drives start at the factory 2 x 4.26 A, which trips on
 // following error in mid-swing): the run completes without a safe stop and tracks within its limits.
 // Its verdict is not asserted: the knee's duty and the model check's swing residual fail at this
 // cadence (the generator's header has the figures).

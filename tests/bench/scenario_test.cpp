@@ -514,19 +514,19 @@ TEST(DriveData, BlendedMotorTorqueCountsNoLossAtStandstill) {
   EXPECT_EQ(power_flow_exponent(0.0, 1.0, kEfficiencyBlendSpeed_radps), 0.0);
 }
 
-// The servo's output current limit (EPOS4 3001h:02): knee and ankle_pf at 25 A for the swing's short
+// The servo's output current limit (EPOS4 3001h:02): knee and ankle_pf at 19 A for the swing's short
 // peaks, ankle_ie at the factory 2 x nominal; below the nominal current it is refused with its place.
 TEST(DriveData, OutputCurrentLimitIsReadPerDriveAndDefaultsToTwiceNominal) {
   const auto& drives = legbench::config::default_drive_data();
-  EXPECT_DOUBLE_EQ(drives[0].output_current_limit_A, 25.0);
-  EXPECT_DOUBLE_EQ(drives[1].output_current_limit_A, 25.0);
+  EXPECT_DOUBLE_EQ(drives[0].output_current_limit_A, 19.0);
+  EXPECT_DOUBLE_EQ(drives[1].output_current_limit_A, 19.0);
   EXPECT_DOUBLE_EQ(drives[2].output_current_limit_A, 0.0);
-  EXPECT_DOUBLE_EQ(legbench::plant::output_current_limit_A(drives[0]), 25.0);
+  EXPECT_DOUBLE_EQ(legbench::plant::output_current_limit_A(drives[0]), 19.0);
   EXPECT_DOUBLE_EQ(legbench::plant::output_current_limit_A(drives[2]), 2.0 * 4.26);
 
   TempFiles files;
   std::string text = legbench::config::kEmbeddedDriveData;
-  const std::string key = "output_current_limit_A: 25 ";
+  const std::string key = "output_current_limit_A: 19 ";
   const std::size_t at = text.find(key);
   ASSERT_NE(at, std::string::npos);
   text.replace(at, key.size(), "output_current_limit_A: 3  ");

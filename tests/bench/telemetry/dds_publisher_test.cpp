@@ -117,6 +117,8 @@ TEST(DdsPublisher, EveryTopicRoundTripsItsValues) {
   contact.run_time_ns = 5;
   contact.heel_force_N = {1.5, 700.25, -3.0};
   contact.toe_force_N = {-2.5, 120.0, 0.125};
+  contact.hip_measured = true;
+  contact.hip_position_m = {0.0125, -0.0275};
   EventSample loop_event;
   loop_event.run_time_ns = 42;
   loop_event.severity = Severity::fault;

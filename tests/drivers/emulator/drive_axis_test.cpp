@@ -244,8 +244,8 @@ TEST(DriveAxis, BlockedJointTripsTheFollowingErrorFault) {
   rig.axis().clear_faults();
   EXPECT_FALSE(rig.axis().feedback().faults.any());
 
-  // The same with the joint free but loaded far beyond the drive (250 N m against ~64 N m driving and
-  // ~120 N m braking at the 25 A output current limit): the motor loses, the error grows, the fault comes.
+  // The same with the joint free but loaded far beyond the drive (250 N m against ~49 N m driving and
+  // ~92 N m braking at the 19 A output current limit): the motor loses, the error grows, the fault comes.
   InertiaRig loaded(knee_config());
   loaded.load_Nm = -250.0;
   bool faulted = false;
@@ -296,11 +296,29 @@ TEST(DriveAxis, EncoderReadsTheMotorSideOfThePlay) {
 TEST(DriveAxis, CurrentLimitIsTheDriveDataOutputCurrentLimit) {
   const auto& drives = config::default_drive_data();
   const AxisConfig knee = make_axis_config(drives[0], kKneeLegInertia);
-  EXPECT_DOUBLE_EQ(knee.motor.peak_current_A, 25.0);
+  EXPECT_DOUBLE_EQ(knee.motor.peak_current_A, 19.0);
   EXPECT_DOUBLE_EQ(knee.motor.continuous_current_A, 4.26);
   EXPECT_GT(knee.motor.over_current_trip_A, knee.motor.peak_current_A);
   const AxisConfig ankle_ie = make_axis_config(drives[2], 0.01);
   EXPECT_DOUBLE_EQ(ankle_ie.motor.peak_current_A, 2.0 * 4.26);
+}
+
+// The limit in force is the object dictionary's 3001h:02, as the command carries it each period (0: the
+// last one stays): 10 A written, the current holds 10 A on a blocked joint asked for more in cst.
+TEST(DriveAxis, TheWrittenOutputCurrentLimitHoldsTheCurrent) {
+  InertiaRig rig(knee_config());
+  rig.blocked = true;
+  AxisCommand command;
+  command.enabled = true;
+  command.set_points.mode = cia402::Mode::cyclic_sync_torque;
+  command.set_points.target_torque = 3000;  // 3 x the rated torque: 12.3 A
+  command.output_current_limit_A = 10.0;
+  AxisFeedback f = rig.period(command);
+  for (int k = 0; k < 20; ++k) f = rig.period(command);
+  EXPECT_NEAR(f.current_actual_mA, 10000, 5);
+  command.output_current_limit_A = 19.0;  // written again, the drive data's: the 12.3 A asked, all of it
+  for (int k = 0; k < 20; ++k) f = rig.period(command);
+  EXPECT_NEAR(f.current_actual_mA, 12300, 150);
 }
 
 // Given cst demanding beyond the peak on a blocked joint, the current holds the 8.52 A limit until the

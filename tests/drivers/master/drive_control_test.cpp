@@ -22,7 +22,7 @@ constexpr canopen::NodeId kNode1{1};
 
 DriveConfig drive_config(cia402::Mode mode = cia402::Mode::cyclic_sync_position) {
   return {.units = test::test_units(), .mode = mode, .following_error_window_rad = 0.02, .max_torque_Nm = 30.0,
-          .max_speed_radps = 6.0};
+          .max_speed_radps = 6.0, .output_current_limit_A = 19.0};
 }
 
 MasterConfig config_for(cia402::Mode mode) {
@@ -72,6 +72,7 @@ TEST(Cia402Drive, ConfigurationWritesReachTheDrive) {
   EXPECT_EQ(od.value<std::uint16_t>(o::kMaxTorque.address), cia402::torque_limit_to_drive(units, 30.0).value);
   EXPECT_EQ(od.value<std::uint32_t>(o::kMaxMotorSpeed.address), cia402::velocity_limit_to_drive(units, 6.0).value);
   EXPECT_EQ(od.value<std::int16_t>(o::kQuickStopOptionCode.address), 2);
+  EXPECT_EQ(od.value<std::uint32_t>(cia402::epos4::kMotorOutputCurrentLimit.address), 19000u);  // mA
   EXPECT_TRUE(f.bench.log().has(EventKind::drive_configured, 1));
 }
 

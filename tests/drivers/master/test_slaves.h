@@ -70,7 +70,7 @@ class TestDictionary : public canopen::SdoObjectAccess {
     const cia402::ObjectEntry entries[] = {o::kModesOfOperation, o::kInterpolationTimePeriodValue,
                                            o::kInterpolationTimeIndex, o::kFollowingErrorWindow, o::kMaxTorque,
                                            o::kMaxMotorSpeed, o::kQuickStopOptionCode, o::kHomingMethod,
-                                           cia402::epos4::kHomePosition};
+                                           cia402::epos4::kHomePosition, cia402::epos4::kMotorOutputCurrentLimit};
     for (const auto& entry : entries) put(entry.address, Bytes(cia402::size_in_bytes(entry.type), 0));
     put(o::kModesOfOperationDisplay.address, Bytes(1, 0), true);
   }

@@ -8,7 +8,11 @@
 // and the drive train between motor and joint loses power (gearhead and linkage efficiency eta): to put
 // tau on the joint the motor must give tau / (N eta) when it drives the joint, and only tau eta / N when
 // the joint back-drives it (plant::motor_torque_Nm; blended near standstill as the emulated train is,
-// plant::blended_motor_torque_Nm). The drive units module converts kinematically
+// plant::blended_motor_torque_Nm). The blend is chosen for the feed-forward too, not only for the model
+// check: holding a joint still, a real train's static friction leaves the holding motor torque anywhere
+// between tau eta / N and tau / (N eta), and tau / N (what the blend gives at standstill) is inside that
+// band, where the hard switch would take its upper end. The drive's own loops close the rest.
+// The drive units module converts kinematically
 // (cia402::torque_to_drive: joint torque / N), so the controller hands it drive_torque_Nm =
 // N x motor torque, the joint torque a lossless train would need for the same motor torque.
 // Contact forces are not in the feed-forward: the daemon does not know them on a real bench.

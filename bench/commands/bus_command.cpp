@@ -48,6 +48,7 @@
 #include "bench/commands/command.h"
 #include "bench/commands/stop_signals.h"
 #include "bench/config/config_error.h"
+#include "bench/config/input_file.h"
 #include "drivers/can/bus.h"
 #include "drivers/can/bus_error.h"
 #include "drivers/can/bus_url.h"
@@ -447,6 +448,7 @@ struct LogEntry {
 
 // The whole log, or a ConfigError "FILE:LINE:COL: what is wrong: "the line"".
 std::vector<LogEntry> load_log(const std::string& path) {
+  config::check_input_file(path, path, config::kMaxRecordingFileBytes);
   std::ifstream in(path);
   if (!in) throw config::ConfigError(path + ": cannot open the log (" + std::strerror(errno) + ")");
   std::vector<LogEntry> entries;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/config/config_error.h"
+#include "bench/config/input_file.h"
 
 namespace legbench::commands {
 
@@ -18,15 +19,16 @@ using config::ConfigError;
 
 fs::path required_file(const fs::path& dir, const char* name, const char* why) {
   const fs::path path = dir / name;
-  if (!fs::is_regular_file(path)) throw ConfigError(path.string() + ": missing (" + why + ")");
+  if (!fs::exists(path)) throw ConfigError(path.string() + ": missing (" + why + ")");
+  // A FIFO or a device in place of a recording is refused here, not read forever.
+  config::check_input_file(path, path.string(), config::kMaxRecordingFileBytes);
   return path;
 }
 
 nlohmann::json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path.string() + ": cannot read it");
+  const std::string text = config::read_input_file(path, path.string(), config::kMaxConfigFileBytes * 16);
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& error) {
     throw ConfigError(path.string() + ": not JSON: " + error.what());
   }
@@ -197,8 +199,9 @@ RecordedRun load_recorded_run(const fs::path& given) {
     }
   }
   if (!fs::is_regular_file(run.dir / "recording.json") && !fs::is_regular_file(run.dir / "acceptance.json")) {
-    throw ConfigError((run.dir / "report.json").string() +
-                      ": missing (neither a run folder of `legbench run` nor a recording of `legbench record`)");
+    throw ConfigError(run.dir.string() +
+                      ": neither a run folder of `legbench run` (no summary.json) nor a recording of `legbench record` "
+                      "(no recording.json or acceptance.json)");
   }
   run.kind = RecordedRunKind::dds_recording;
   load_dds_recording(run);

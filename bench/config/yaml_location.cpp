@@ -10,6 +10,9 @@
 #include <system_error>
 #include <utility>
 
+#include "bench/config/input_file.h"
+#include "bench/config/text_checks.h"
+
 namespace legbench::config {
 
 std::string format_location(const std::string& file, const YAML::Mark& mark) {
@@ -29,31 +32,44 @@ void fail_at(const std::string& file, const YAML::Node& node, const std::string&
   fail_at(file, node.IsDefined() ? node.Mark() : YAML::Mark::null_mark(), key_path, message);
 }
 
+namespace {
+
+std::string fmt_hex(unsigned char byte) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  return {kHex[byte >> 4], kHex[byte & 0xF]};
+}
+
+}  // namespace
+
 YAML::Node parse_yaml(const std::string& text, const std::string& display_name) {
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::ParserException& error) {
     fail_at(display_name, error.mark, "(syntax)", "invalid YAML: " + error.msg);
   } catch (const YAML::Exception& error) {
     fail_at(display_name, error.mark, "(syntax)", "invalid YAML: " + error.msg);
   }
+  // A second document would be silently ignored: most likely two files pasted into one.
+  if (documents.size() > 1) {
+    fail_at(display_name, documents[1], "(document)",
+            "a second YAML document (after '---'); a configuration file holds exactly one");
+  }
+  return documents.empty() ? YAML::Node() : documents.front();
 }
 
 std::string read_config_file(const std::filesystem::path& path, const std::string& display_name) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw ConfigError(display_name + ": cannot open: is a directory");
+  std::string text = read_input_file(path, display_name, kMaxConfigFileBytes);
+  // YAML is UTF-8 here; what is not would reach reports, JSON and DDS strings (the scenario's text
+  // travels in RunInfo).
+  if (const std::size_t at = first_invalid_utf8(text); at != std::string::npos) {
+    YAML::Mark mark;
+    mark.line = static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+    const std::size_t newline = at == 0 ? std::string::npos : text.rfind('\n', at - 1);
+    mark.column = static_cast<int>(newline == std::string::npos ? at : at - newline - 1);
+    fail_at(display_name, mark, "(encoding)", "not UTF-8 (byte 0x" + fmt_hex(static_cast<unsigned char>(text[at])) + ")");
   }
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    throw ConfigError(display_name + ": cannot open: " + std::strerror(error != 0 ? error : ENOENT));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(display_name + ": cannot open: read error");
-  return text.str();
+  return text;
 }
 
 YAML::Node load_yaml_file(const std::filesystem::path& path, const std::string& display_name) {

@@ -30,9 +30,11 @@ std::string format_location(const std::string& file, const YAML::Mark& mark);
 [[noreturn]] void fail_at(const std::string& file, const YAML::Node& node, const std::string& key_path,
                           const std::string& message);
 
-// Parses YAML text; a syntax error becomes "NAME:LINE:COL: (syntax): what yaml-cpp said".
+// Parses YAML text of exactly one document; a syntax error becomes "NAME:LINE:COL: (syntax): what
+// yaml-cpp said", a second document "NAME:LINE:COL: (document): ...".
 YAML::Node parse_yaml(const std::string& text, const std::string& display_name);
-// Reads a whole file; "NAME: cannot open: reason" if it cannot.
+// Reads a whole regular file of at most kMaxConfigFileBytes (bench/config/input_file.h); "NAME: cannot
+// open: reason", "NAME: too large ..." if it cannot.
 std::string read_config_file(const std::filesystem::path& path, const std::string& display_name);
 // Reads and parses a file; display_name is what errors call it (normally the path as the user gave it).
 YAML::Node load_yaml_file(const std::filesystem::path& path, const std::string& display_name);

@@ -28,6 +28,7 @@
 #include "bench/config/config_error.h"
 #include "bench/config/leg_parameters_yaml.h"
 #include "bench/config/scenario.h"
+#include "bench/config/text_checks.h"
 #include "bench/loop/cycle_stats.h"
 #include "bench/loop/lockstep_clock.h"
 #include "bench/loop/realtime_clock.h"
@@ -216,6 +217,10 @@ void model_check_into(bench::RunStatistics& statistics, const fs::path& run_dir,
 
 // OUT/NAME, or OUT/NAME-2, -3... when a run of the same second is there already.
 fs::path make_run_folder(const std::string& out, const std::string& name) {
+  // The scenario's name was checked at load; this keeps any other name from leaving `out`.
+  if (const auto problem = config::plain_name_problem(name)) {
+    throw config::ConfigError("the run folder's name " + *problem);
+  }
   for (int n = 1;; ++n) {
     const fs::path dir = fs::path(out) / (n == 1 ? name : name + "-" + std::to_string(n));
     std::error_code ec;
@@ -242,6 +247,11 @@ int run_daemon(const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const std::time_t started = std::time(nullptr);
   const config::Scenario scenario = config::load_scenario(options.scenario);
+  if (options.cycles > 0 && options.cycles * scenario.cycle_s > config::kMaxRunDuration_s) {
+    throw config::ConfigError("--cycles " + std::to_string(options.cycles) + ": " + std::to_string(options.cycles) +
+                              " cycles of " + fmt::format("{:g}", scenario.cycle_s) + " s last longer than a run may (" +
+                              fmt::format("{:g}", config::kMaxRunDuration_s / 3600.0) + " h)");
+  }
   config::BenchConfig bench = options.config.empty() ? config::default_bench_config()
                                                      : config::load_bench_config(options.config);
   if (!options.bus.empty()) bench.bus = options.bus;

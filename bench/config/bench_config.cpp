@@ -4,6 +4,7 @@
 #include <set>
 
 #include "bench/config/drive_data.h"
+#include "bench/config/text_checks.h"
 #include "bench/config/yaml_location.h"
 #include "plant/number_text.h"
 
@@ -62,9 +63,12 @@ BenchConfig parse_bench_config(const std::string& yaml_text, const std::string& 
   if (root.has("bench")) {
     config.bench = root.string("bench");
     if (config.bench.empty()) root.fail("bench", "must not be empty");
+    // It reaches reports, JSON and DDS strings: printable UTF-8 of a bounded length.
+    if (const auto problem = printable_text_problem(config.bench, kMaxNameLength)) root.fail("bench", "the bench's name " + *problem);
   }
   if (root.has("bus")) {
     config.bus = root.string("bus");
+    if (const auto problem = printable_text_problem(config.bus, 256)) root.fail("bus", "the bus URL " + *problem);
     if (config.bus != kEmbeddedBus && config.bus.rfind("socketcan:", 0) != 0 && config.bus.rfind("virtual:", 0) != 0) {
       root.fail("bus", "must be 'embedded', socketcan:IFACE or virtual:PATH (got '" + config.bus + "')");
     }

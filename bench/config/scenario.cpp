@@ -8,6 +8,7 @@
 
 #include "bench/config/drive_data.h"
 #include "bench/config/leg_parameters_yaml.h"
+#include "bench/config/text_checks.h"
 #include "bench/config/yaml_location.h"
 #include "plant/leg_model.h"
 #include "plant/number_text.h"
@@ -23,6 +24,14 @@ using plant::ViaPointTrajectory;
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kMaxSamples = 1.0e7;
+constexpr double kMinViaPointSpacing_s = 1e-3;
+// The loaded hip's axis: a whole body on one leg at most; stiffer or more damped than a bench's axis
+// asks the plant's integrator for ever smaller steps (a run that never ends in lockstep).
+constexpr double kMaxLoadMass_kg = 200.0;
+constexpr double kMaxAxisStiffness_N_per_m = 1e6;
+constexpr double kMaxAxisDamping_Ns_per_m = 1e5;
+// A gait cycle of a minute covers slow movements (sit-to-stand).
+constexpr double kMaxCycle_s = 60.0;
 constexpr double kAbsoluteZero_C = -273.15;
 
 TrajectoryMode parse_mode(const std::string& file, const YAML::Node& node, const std::string& path) {
@@ -84,6 +93,12 @@ ViaPointTrajectory parse_path(const std::string& file, const YAML::Node& node, c
     if (i > 0 && !(t > points.back().t_s)) {
       fail_at(file, item[0], path,
               "times must increase (" + number_text(t) + " after " + number_text(points.back().t_s) + ")");
+    }
+    // Closer via-points than this ask for speeds no drive has (and for steps below any SYNC period).
+    if (i > 0 && t - points.back().t_s < kMinViaPointSpacing_s) {
+      fail_at(file, item[0], path,
+              "via-points must be at least " + number_text(kMinViaPointSpacing_s * 1e3) + " ms apart (" + number_text(t) +
+                  " s is " + number_text(t - points.back().t_s) + " s after the one before)");
     }
     if (i + 1 == items.size() && std::abs(t - cycle_s) > tolerance) {
       fail_at(file, item[0], path,
@@ -189,7 +204,10 @@ HipScenario parse_hip(const std::string& file, const YAML::Node& node, Trajector
   // Loaded: the vertical axis carries load_mass_kg and lets go by the weight fraction.
   const YAML::Node mass = hip.require("load_mass_kg", "hip mode loaded needs the mass the bench puts on the leg");
   out.load_mass_kg = to_number(file, mass, hip.path("load_mass_kg"));
-  if (!(out.load_mass_kg > 0.0)) hip.fail("load_mass_kg", "must be > 0 kg (got " + number_text(out.load_mass_kg) + ")");
+  if (!(out.load_mass_kg > 0.0 && out.load_mass_kg <= kMaxLoadMass_kg)) {
+    hip.fail("load_mass_kg", "must be > 0 and at most " + number_text(kMaxLoadMass_kg) + " kg (got " +
+                                 number_text(out.load_mass_kg) + ")");
+  }
   if (hip.has("weight_fraction")) {
     PathSpec fraction;
     fraction.min_value = 0.0;
@@ -202,12 +220,16 @@ HipScenario parse_hip(const std::string& file, const YAML::Node& node, Trajector
   }
   if (hip.has("axis_stiffness_N_per_m")) {
     out.axis_stiffness_N_per_m = hip.number("axis_stiffness_N_per_m");
-    if (!(out.axis_stiffness_N_per_m > 0.0)) hip.fail("axis_stiffness_N_per_m", "must be > 0");
+    if (!(out.axis_stiffness_N_per_m > 0.0 && out.axis_stiffness_N_per_m <= kMaxAxisStiffness_N_per_m)) {
+      hip.fail("axis_stiffness_N_per_m", "must be > 0 and at most " + number_text(kMaxAxisStiffness_N_per_m) + " N/m");
+    }
   }
   out.axis_damping_Ns_per_m = 2.0 * std::sqrt(out.axis_stiffness_N_per_m * out.load_mass_kg);
   if (hip.has("axis_damping_Ns_per_m")) {
     out.axis_damping_Ns_per_m = hip.number("axis_damping_Ns_per_m");
-    if (!(out.axis_damping_Ns_per_m >= 0.0)) hip.fail("axis_damping_Ns_per_m", "must be >= 0");
+    if (!(out.axis_damping_Ns_per_m >= 0.0 && out.axis_damping_Ns_per_m <= kMaxAxisDamping_Ns_per_m)) {
+      hip.fail("axis_damping_Ns_per_m", "must be >= 0 and at most " + number_text(kMaxAxisDamping_Ns_per_m) + " N s/m");
+    }
   }
   return out;
 }
@@ -401,11 +423,18 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& display
 
   const double cycle_s = root.number("cycle_s");
   if (!(cycle_s > 0.0)) root.fail("cycle_s", "must be > 0 s (got " + number_text(cycle_s) + ")");
+  if (cycle_s > kMaxCycle_s) {
+    root.fail("cycle_s", "must be at most " + number_text(kMaxCycle_s) + " s (got " + number_text(cycle_s) + ")");
+  }
   int cycles = 1;
   if (root.has("cycles")) {
     const long long value = to_integer(file, root.get("cycles"), "cycles");
     if (value < 1 || value > 100000) root.fail("cycles", "must be an integer from 1 to 100000 (got " + std::to_string(value) + ")");
     cycles = static_cast<int>(value);
+    if (cycles * cycle_s > kMaxRunDuration_s) {
+      root.fail("cycles", std::to_string(cycles) + " cycles of " + number_text(cycle_s) + " s last longer than a run may (" +
+                              number_text(kMaxRunDuration_s / 3600.0) + " h)");
+    }
   }
   double period = 0.001;
   if (const auto value = root.optional_number("sample_period_s")) {
@@ -424,8 +453,14 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& display
 
   Scenario scenario(parse_joints(trajectory, mode, cycle_s));
   scenario.source = display_name;
-  scenario.name = root.has("name") ? root.string("name") : std::filesystem::path(display_name).stem().string();
-  if (scenario.name.empty()) root.fail("name", "must not be empty");
+  // The name names the run folder, the figures' titles and the DDS topics' run id: a plain file name.
+  // Without one, the file's stem made plain.
+  if (root.has("name")) {
+    scenario.name = root.string("name");
+    if (const auto problem = plain_name_problem(scenario.name)) root.fail("name", "the scenario's name " + *problem);
+  } else {
+    scenario.name = to_plain_name(std::filesystem::path(display_name).stem().string());
+  }
   scenario.cycle_s = cycle_s;
   scenario.cycles = cycles;
   scenario.sample_period_s = period;

@@ -5,8 +5,9 @@
 //
 // Schema (every key is checked; unknown keys are errors with a suggestion):
 //
-//   name: seed_swing              # optional; default = the file's stem
-//   cycle_s: 2.5                  # required, > 0: the gait cycle
+//   name: seed_swing              # optional; default = the file's stem. A plain file name: ASCII letters,
+//                                 #   digits, _ - . + (first a letter, digit or _), no '..', <= 100 characters
+//   cycle_s: 2.5                  # required, (0, 60]: the gait cycle; cycles x cycle_s <= 24 h
 //   cycles: 1                     # optional integer >= 1 (default 1)
 //   sample_period_s: 0.001        # optional, 0 < period <= cycle_s (default 0.001)
 //   trajectory:
@@ -22,10 +23,10 @@
 //     x_m:       [[0, 0], [2.5, 0]]                    # optional paths, absent = 0; each a list of
 //     y_m:       [[0, 0], [0.625, -0.04], [2.5, 0]]    # [t_s, value] or {mode, points}
 //     thigh_deg: [[0, 20], [1.25, -10], [2.5, 20]]     # hip flexion positive
-//     load_mass_kg: 40            # loaded: required, > 0 (the share of body weight on the leg)
+//     load_mass_kg: 40            # loaded: required, (0, 200] (the share of body weight on the leg)
 //     weight_fraction: [[0, 1], [1.5, 1], [1.6, 0], [2.5, 0]]   # loaded: optional, w in [0, 1], default 1
-//     axis_stiffness_N_per_m: 2e4 # loaded: optional, > 0 (default 2e4)
-//     axis_damping_Ns_per_m: 1789 # loaded: optional, >= 0 (default critical, 2 sqrt(k M))
+//     axis_stiffness_N_per_m: 2e4 # loaded: optional, (0, 1e6] (default 2e4)
+//     axis_damping_Ns_per_m: 1789 # loaded: optional, [0, 1e5] (default critical, 2 sqrt(k M))
 //   contact:                      # optional; absent = no ground
 //     ground_y_m: -0.95           # required
 //     treadmill_speed_mps: 0      # optional, >= 0: the belt moves backward (world -X) at this speed
@@ -83,6 +84,10 @@ struct JointRangeDeg {
 };
 inline constexpr std::array<JointRangeDeg, plant::kJointCount> kJointRangesDeg{
     {{-5.0, 120.0}, {-30.0, 30.0}, {-15.0, 20.0}}};
+
+// The longest run, cycles x cycle_s (a scenario's or --cycles'): a day is longer than any bench
+// session, and keeps a typo from running a leg for months.
+inline constexpr double kMaxRunDuration_s = 86400.0;
 
 enum class HipMode { prescribed, loaded };
 

@@ -185,8 +185,8 @@ std::string plant_plot_script(const fs::path& csv, const fs::path& png, const st
   add("set datafile separator ','");
   add("set datafile columnheaders");
   add(gnuplot_png_terminal(1500, 1900, 10));
-  add("set output " + gnuplot_quote(png.string()));
-  add("data = " + gnuplot_quote(csv.string()));
+  add("set output " + gnuplot_quote_path(png));
+  add("data = " + gnuplot_quote_path(csv));
   add("set multiplot title " + gnuplot_quote(title) + " font ',14' noenhanced");
   add("set grid");
   add("set key top right font ',8'");

@@ -15,6 +15,7 @@
 
 #include "bench/run/events_log.h"
 #include "bench/run/run_recorder.h"
+#include "bench/run/text_escaping.h"
 
 namespace legbench::commands {
 
@@ -209,7 +210,7 @@ void RunRecording::add(const telemetry::Received<telemetry::AcceptanceResultSamp
                       {"passed", c.passed}});
   }
   const nlohmann::json json = {{"run_id", run_id_}, {"passed", result.sample.passed}, {"checks", checks}};
-  replace_file(dir_ / "acceptance.json", json.dump(2) + "\n");
+  replace_file(dir_ / "acceptance.json", bench::json_text(json, 2) + "\n");
 }
 
 std::optional<double> RunRecording::period_s(bool everything, Clock::time_point now, const PendingRow& oldest) const {
@@ -344,7 +345,7 @@ void RunRecording::write_recording_json(const std::string& ended_by) const {
   } else {
     json["run_info"] = nullptr;
   }
-  replace_file(dir_ / "recording.json", json.dump(2) + "\n");
+  replace_file(dir_ / "recording.json", bench::json_text(json, 2) + "\n");
 }
 
 void RunRecording::finish(const std::string& ended_by) {

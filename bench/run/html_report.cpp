@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/config/config_error.h"
+#include "bench/run/text_escaping.h"
 
 namespace legbench::bench {
 
@@ -26,20 +27,7 @@ std::string read_bytes(const fs::path& path) {
   return bytes.str();
 }
 
-std::string escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string escape(const std::string& text) { return html_escaped(text); }
 
 std::string text_of(const json& value) {
   if (value.is_string()) return value.get<std::string>();
@@ -48,7 +36,7 @@ std::string text_of(const json& value) {
     const double v = value.get<double>();
     return std::isfinite(v) ? fmt::format("{:.4g}", v) : "–";
   }
-  return value.dump();
+  return json_text(value);
 }
 
 const json& field(const json& object, const char* key) {

@@ -40,15 +40,15 @@ std::vector<RunFigure> run_figure_list(const FigureOptions& options) {
   return figures;
 }
 
-std::string run_figures_script(const fs::path& dir, const FigureOptions& options) {
+std::string run_figures_script(const FigureOptions& options) {
   std::string s;
   s += "# Drawn by legbench run from this folder's files; redraw with: gnuplot figures.gp\n";
   s += "set datafile separator ','\nset datafile columnheaders\nset grid\nset key top left font ',8' noenhanced\n";
   s += gnuplot_png_terminal(1500, 450, 9) + "\n";
-  s += "samples = " + gnuplot_quote((dir / "samples.csv").string()) + "\n";
-  s += "model = " + gnuplot_quote((dir / "model_check.csv").string()) + "\n";
+  // Names relative to the run folder, where gnuplot runs: the script redraws a copied folder as well.
+  s += "samples = 'samples.csv'\nmodel = 'model_check.csv'\n";
   s += "deg = 180.0 / pi\n";
-  const auto png = [&](const char* name) { return (dir / name).string(); };
+  const auto png = [](const char* name) { return std::string(name); };
   joint_panels(s, png("joints.png"), options.title + ": joint angles", "angle (deg)", [](const std::string& j) {
     return fmt::format(
         "plot samples using 'run_time_s':(column('{0}_target_rad')*deg) with lines lw 2 lc rgb '{1}' title 'target', "
@@ -93,13 +93,13 @@ std::string run_figures_script(const fs::path& dir, const FigureOptions& options
 }
 
 std::vector<RunFigure> draw_run_figures(const fs::path& gnuplot, const fs::path& dir, const FigureOptions& options) {
-  const std::string script = run_figures_script(dir, options);
+  const std::string script = run_figures_script(options);
   {
     std::ofstream out(dir / "figures.gp", std::ios::trunc);
     out << script;
     if (!out) throw std::runtime_error((dir / "figures.gp").string() + ": cannot write the figure script");
   }
-  run_gnuplot(gnuplot, script);
+  run_gnuplot(gnuplot, script, dir);
   std::vector<RunFigure> drawn;
   for (const RunFigure& figure : run_figure_list(options)) {
     std::error_code ec;

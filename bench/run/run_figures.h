@@ -25,8 +25,8 @@ struct FigureOptions {
   std::string title;         // e.g. the run id
 };
 
-// The gnuplot script for the figures of `dir` (exposed for tests).
-std::string run_figures_script(const std::filesystem::path& dir, const FigureOptions& options);
+// The gnuplot script for a run folder's figures, its file names relative to the folder (exposed for tests).
+std::string run_figures_script(const FigureOptions& options);
 std::vector<RunFigure> run_figure_list(const FigureOptions& options);
 
 // Writes figures.gp and draws the figures; the figures gnuplot made. std::runtime_error when gnuplot

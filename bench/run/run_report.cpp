@@ -8,6 +8,8 @@
 #include <dds/version.h>
 #include <nlohmann/json.hpp>
 
+#include "bench/run/text_escaping.h"
+
 namespace legbench::bench {
 
 namespace {
@@ -65,12 +67,13 @@ std::vector<std::pair<std::string, std::string>> run_versions() {
 
 std::string summary_text(const RunSummary& s) {
   std::string text;
-  text += "Run " + s.run_id + ": " + (s.verdict.passed ? "PASS" : "FAIL") + "\n";
-  text += "  scenario " + s.scenario + " (" + s.scenario_source + "), bench " + s.bench + ", bus " + s.bus + ", " +
+  text += "Run " + plain_line(s.run_id) + ": " + (s.verdict.passed ? "PASS" : "FAIL") + "\n";
+  text += "  scenario " + plain_line(s.scenario) + " (" + plain_line(s.scenario_source) + "), bench " + plain_line(s.bench) +
+          ", bus " + plain_line(s.bus) + ", " +
           (s.lockstep ? "lockstep" : "real time") + "\n";
   text += "  " + std::to_string(s.cycles) + " cycles of " + fixed(s.period_s * 1e3, 1) + " ms = " +
           fixed(s.run_time_s, 3) + " s of bus time in " + fixed(s.wall_s, 3) + " s of wall time\n";
-  if (!s.stop_reason.empty()) text += "  SAFE STOP: " + s.stop_reason + ": " + s.stop_detail + "\n";
+  if (!s.stop_reason.empty()) text += "  SAFE STOP: " + plain_line(s.stop_reason) + ": " + plain_line(s.stop_detail) + "\n";
   text += "\nChecks\n";
   for (const AcceptanceCheck& c : s.verdict.checks) {
     char line[256];
@@ -95,23 +98,26 @@ std::string summary_text(const RunSummary& s) {
           " lost; recording: " + std::to_string(s.recorded_rows) + " rows, " + std::to_string(s.recording_lost) + " lost\n";
   text += "  bus: " + std::to_string(s.frames_sent) + " frames sent, " + std::to_string(s.frames_received) +
           " received, " + std::to_string(s.tpdos_missed) + " TPDOs missed\n";
-  for (const std::string& w : s.realtime_warnings) text += "  warning: " + w + "\n";
+  for (const std::string& w : s.realtime_warnings) text += "  warning: " + plain_line(w) + "\n";
   if (!s.notable_events.empty()) {
     text += "\nEvents\n";
-    for (const std::string& e : s.notable_events) text += "  " + e + "\n";
+    for (const std::string& e : s.notable_events) text += "  " + plain_line(e) + "\n";
   }
   return text;
 }
 
 std::string report_markdown(const RunSummary& s) {
   std::string md;
-  md += "# Run " + s.run_id + ": " + (s.verdict.passed ? "PASS" : "FAIL") + "\n\n";
-  md += "Scenario **" + s.scenario + "** (`" + s.scenario_source + "`), bench **" + s.bench + "**, bus " + s.bus + ", " +
+  md += "# Run " + markdown_escaped(s.run_id) + ": " + (s.verdict.passed ? "PASS" : "FAIL") + "\n\n";
+  md += "Scenario **" + markdown_escaped(s.scenario) + "** (" + markdown_escaped(s.scenario_source) + "), bench **" +
+        markdown_escaped(s.bench) + "**, bus " + markdown_escaped(s.bus) + ", " +
         (s.lockstep ? "lockstep (virtual time)" : "real time") + ".  \n";
   md += std::to_string(s.cycles) + " cycles of " + fixed(s.period_s * 1e3, 1) + " ms = " + fixed(s.run_time_s, 3) +
         " s of bus time in " + fixed(s.wall_s, 3) + " s of wall time; started " + s.started_utc + ", ended " + s.ended_utc +
         ".\n\n";
-  if (!s.stop_reason.empty()) md += "**Safe stop: " + s.stop_reason + "** — " + s.stop_detail + "\n\n";
+  if (!s.stop_reason.empty()) {
+    md += "**Safe stop: " + markdown_escaped(s.stop_reason) + "** — " + markdown_escaped(s.stop_detail) + "\n\n";
+  }
   md += "## Checks\n\n| check | measured | limit | unit | result |\n|---|---:|---:|---|---|\n";
   for (const AcceptanceCheck& c : s.verdict.checks) {
     char line[256];
@@ -120,8 +126,10 @@ std::string report_markdown(const RunSummary& s) {
     md += line;
   }
   md += "\n## Figures\n\n";
-  if (s.figures.empty()) md += s.figures_note.empty() ? "No figures.\n" : s.figures_note + "\n";
-  for (const RunFigure& f : s.figures) md += "### " + f.title + "\n\n![" + f.title + "](" + f.file + ")\n\n";
+  if (s.figures.empty()) md += s.figures_note.empty() ? "No figures.\n" : markdown_escaped(s.figures_note) + "\n";
+  for (const RunFigure& f : s.figures) {
+    md += "### " + markdown_escaped(f.title) + "\n\n![" + markdown_escaped(f.title) + "](" + f.file + ")\n\n";
+  }
   md += "\n## Phases\n\n| phase | first cycle | last cycle |\n|---|---:|---:|\n";
   for (const PhaseSpan& p : s.phases) {
     md += "| " + std::string(to_string(p.phase)) + " | " + std::to_string(p.first_cycle) + " | " + std::to_string(p.last_cycle) + " |\n";
@@ -137,14 +145,14 @@ std::string report_markdown(const RunSummary& s) {
         std::to_string(s.telemetry_overflows) + " lost; recording " + std::to_string(s.recorded_rows) + " rows, " +
         std::to_string(s.recording_lost) + " lost; bus " + std::to_string(s.frames_sent) + " frames sent, " +
         std::to_string(s.frames_received) + " received, " + std::to_string(s.tpdos_missed) + " TPDOs missed.\n";
-  for (const std::string& w : s.realtime_warnings) md += "\n> warning: " + w + "\n";
+  for (const std::string& w : s.realtime_warnings) md += "\n> warning: " + markdown_escaped(w) + "\n";
   if (!s.notable_events.empty()) {
-    md += "\n## Events\n\n```\n";
-    for (const std::string& e : s.notable_events) md += e + "\n";
-    md += "```\n";
+    // An indented code block: no fence for an event's text to close.
+    md += "\n## Events\n\n";
+    for (const std::string& e : s.notable_events) md += "    " + plain_line(e) + "\n";
   }
   md += "\n## Files\n\n";
-  for (const std::string& f : s.files) md += "- [" + f + "](" + f + ")\n";
+  for (const std::string& f : s.files) md += "- [" + markdown_escaped(f) + "](" + f + ")\n";
   md += "\nVersions:";
   for (const auto& [name, version] : run_versions()) md += " " + name + " " + version;
   md += ".\n";
@@ -195,7 +203,7 @@ void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
       {"realtime_warnings", s.realtime_warnings},
       {"events", s.notable_events},
   };
-  write_file(dir / "summary.json", report.dump(2) + "\n");
+  write_file(dir / "summary.json", json_text(report, 2) + "\n");
   write_file(dir / "report.md", report_markdown(s));
 }
 

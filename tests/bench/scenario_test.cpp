@@ -96,7 +96,7 @@ TEST(ScenarioErrors, MissingFileSaysCannotOpen) {
 }
 
 TEST(ScenarioErrors, DirectorySaysCannotOpen) {
-  EXPECT_EQ(load_error(kSource + "/tests"), kSource + "/tests: cannot open: is a directory");
+  EXPECT_EQ(load_error(kSource + "/tests"), kSource + "/tests: cannot open: a directory, not a regular file");
 }
 
 TEST(ScenarioErrors, EmptyFileIsNotAMap) {
@@ -198,7 +198,7 @@ TEST(ScenarioErrors, HipKeysOfTheLoadedModeAreRejectedWhenPrescribed) {
   const std::string a = files.write("a.yaml", kJoints + "hip:\n  load_mass_kg: 40\n");
   EXPECT_EQ(load_error(a), a + ":8:3: hip.load_mass_kg: only used with hip mode: loaded (this hip is prescribed)");
   const std::string b = files.write("b.yaml", kJoints + "hip:\n  mode: loaded\n  load_mass_kg: -3\n");
-  EXPECT_EQ(load_error(b), b + ":9:17: hip.load_mass_kg: must be > 0 kg (got -3)");
+  EXPECT_EQ(load_error(b), b + ":9:17: hip.load_mass_kg: must be > 0 and at most 200 kg (got -3)");
 }
 
 TEST(ScenarioErrors, ContactAndParameterRanges) {

@@ -5,7 +5,7 @@ include(GoogleTest)
 # operator new, pulled into an executable by the tests that use it), per-test directories, and
 # running the built CLI.
 add_library(legbench_test_support STATIC support/allocation_counter.cpp support/test_directory.cpp
-                                         support/run_command.cpp)
+                                         support/run_command.cpp support/background_process.cpp)
 target_include_directories(legbench_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legbench_test_support PUBLIC GTest::gtest PRIVATE legbench_warnings)
 target_compile_definitions(legbench_test_support PUBLIC LEGBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -90,6 +90,15 @@ if(TARGET legbench_hip)
 endif()
 
 legbench_test_folder(idl_tests idl legbench_idl)
+# A subscriber legbench did not write (Cyclone's C API and the IDL's types only), in a process of its
+# own, for the tests of what every DDS reader receives (tests/bench/dds_readers_test.cpp).
+find_package(CycloneDDS REQUIRED)
+add_executable(independent_dds_reader support/independent_dds_reader_main.cpp)
+target_link_libraries(independent_dds_reader PRIVATE legbench_idl CycloneDDS::ddsc legbench_warnings)
+foreach(tests bench_tests realtime_tests)
+  add_dependencies(${tests} independent_dds_reader)
+  target_compile_definitions(${tests} PRIVATE LEGBENCH_INDEPENDENT_DDS_READER="$<TARGET_FILE:independent_dds_reader>")
+endforeach()
 legbench_test_folder(telemetry_tests bench/telemetry legbench_telemetry)
 
 if(LEGBENCH_BENCHMARKS)

@@ -168,7 +168,9 @@ void load_run_folder(RecordedRun& run, const fs::path& report) {
   if (!loop.contains("wakeup_latency")) throw ConfigError(report.string() + ": no `loop.wakeup_latency`");
   run.wakeup_latency_p999_us = field<double>(loop["wakeup_latency"], "p999_us", report);
   if (!json.contains("telemetry")) throw ConfigError(report.string() + ": no `telemetry`");
-  run.telemetry_loss = field<std::uint64_t>(json["telemetry"], "overflows", report);
+  // The ring's overflows and the failed DDS writes (reports before write_errors have only the first).
+  run.telemetry_loss = field<std::uint64_t>(json["telemetry"], "overflows", report) +
+                       json["telemetry"].value("write_errors", std::uint64_t{0});
 }
 
 bool has_samples(const fs::path& dir) { return fs::is_regular_file(dir / "samples.csv"); }

@@ -285,7 +285,11 @@ int run_daemon(const RunOptions& options) {
   if (!options.no_dds) {
     const telemetry::CycloneConfig dds = telemetry::ensure_cyclone_config();
     spdlog::debug("CYCLONEDDS_URI={}", dds.uri);
-    queue = std::make_unique<telemetry::TelemetryQueue>();
+    // Lockstep waits for the DDS writer (and through it for a slow reliable reader) instead of
+    // dropping samples; real time never waits (bench/telemetry/dds_topics.h).
+    telemetry::TelemetryQueueOptions queue_options;
+    if (options.lockstep) queue_options.loop_wait_for_space = std::chrono::seconds(1);
+    queue = std::make_unique<telemetry::TelemetryQueue>(queue_options);
     publisher = std::make_unique<telemetry::DdsPublisher>(
         *queue, telemetry::DdsPublisherOptions{.domain_id = static_cast<std::uint32_t>(options.domain), .run_id = run_id});
     publisher->start();
@@ -403,7 +407,16 @@ int run_daemon(const RunOptions& options) {
   loop::CycleSummary cycles;
   reader.read(loop.cycle_stats(), cycles);
   outcome.statistics.wakeup_latency_p999_s = cycles.wakeup_latency.p999_us * 1e-6;
-  if (queue) outcome.statistics.telemetry_loss = queue->counts().loop_overflows + queue->counts().status_overflows;
+  // The loss as of the loop's last sample written (bounded wait for the writer thread), the same
+  // figures for the verdict and the report.
+  telemetry::DdsPublisherStats telemetry_at_verdict;
+  if (publisher) {
+    const auto drained_by = std::chrono::steady_clock::now() + 2s;
+    while (!queue->empty() && std::chrono::steady_clock::now() < drained_by) std::this_thread::sleep_for(1ms);
+    telemetry_at_verdict = publisher->stats();
+    outcome.statistics.telemetry_loss = telemetry_at_verdict.queue.loop_overflows +
+                                        telemetry_at_verdict.queue.status_overflows + telemetry_at_verdict.write_errors;
+  }
   model_check_into(outcome.statistics, run_dir, scenario, bench);
   bench::RunFacts facts{.planned_gait_cycles = outcome.planned_gait_cycles,
                         .safe_stopped = outcome.stop.has_value() || !outcome.setup_error.empty(),
@@ -453,7 +466,13 @@ int run_daemon(const RunOptions& options) {
   if (publisher) {
     const telemetry::DdsPublisherStats stats = publisher->stats();
     summary.telemetry_samples = stats.samples_written;
-    summary.telemetry_overflows = stats.queue.loop_overflows + stats.queue.status_overflows;
+    summary.telemetry_overflows = telemetry_at_verdict.queue.loop_overflows + telemetry_at_verdict.queue.status_overflows;
+    summary.telemetry_write_errors = telemetry_at_verdict.write_errors;
+    for (std::size_t i = 0; i < telemetry::kTopicCount; ++i) {
+      std::string_view name = telemetry::kTopicNames[i];
+      name.remove_prefix(name.find('/') + 1);  // "legbench/JointState" -> "JointState"
+      summary.telemetry_written.emplace_back(std::string(name), stats.written[i]);
+    }
   }
   summary.recorded_rows = recorder.rows_written();
   summary.recording_lost = recorder.lost();

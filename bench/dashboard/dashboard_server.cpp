@@ -399,7 +399,7 @@ void DashboardServer::Impl::broadcast_foxglove(const telemetry::ReceivedBatch& b
     for (const auto& s : subscribers) wanted = wanted || s->subscriptions().wants(topic);
     if (!wanted) return;
     // The stream topics may be dropped for a slow client; what happens in a run may not.
-    const bool droppable = !telemetry::is_transient_local(topic);
+    const bool droppable = telemetry::is_stream(topic);
     for (const auto& sample : samples) {
       const std::string payload = to_json(sample).dump();
       const auto timestamp = static_cast<std::uint64_t>(sample.source_time_ns);

@@ -94,7 +94,7 @@ std::string summary_text(const RunSummary& s) {
   text += "  wake-up latency: " + latency(s.wakeup_latency) + "\n";
   text += "  compute time:    " + latency(s.compute_time) + "\n";
   text += "  overruns: " + std::to_string(s.overruns) + "\n";
-  text += "  telemetry: " + std::to_string(s.telemetry_samples) + " samples, " + std::to_string(s.telemetry_overflows) +
+  text += "  telemetry: " + std::to_string(s.telemetry_samples) + " samples, " + std::to_string(s.telemetry_overflows + s.telemetry_write_errors) +
           " lost; recording: " + std::to_string(s.recorded_rows) + " rows, " + std::to_string(s.recording_lost) + " lost\n";
   text += "  bus: " + std::to_string(s.frames_sent) + " frames sent, " + std::to_string(s.frames_received) +
           " received, " + std::to_string(s.tpdos_missed) + " TPDOs missed\n";
@@ -142,7 +142,7 @@ std::string report_markdown(const RunSummary& s) {
   md += latency_row("wake-up latency", s.wakeup_latency);
   md += latency_row("compute time", s.compute_time);
   md += "\nOverruns " + std::to_string(s.overruns) + "; telemetry " + std::to_string(s.telemetry_samples) + " samples, " +
-        std::to_string(s.telemetry_overflows) + " lost; recording " + std::to_string(s.recorded_rows) + " rows, " +
+        std::to_string(s.telemetry_overflows + s.telemetry_write_errors) + " lost; recording " + std::to_string(s.recorded_rows) + " rows, " +
         std::to_string(s.recording_lost) + " lost; bus " + std::to_string(s.frames_sent) + " frames sent, " +
         std::to_string(s.frames_received) + " received, " + std::to_string(s.tpdos_missed) + " TPDOs missed.\n";
   for (const std::string& w : s.realtime_warnings) md += "\n> warning: " + markdown_escaped(w) + "\n";
@@ -170,6 +170,8 @@ void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
   }
   nlohmann::json figures = nlohmann::json::array();
   for (const RunFigure& f : s.figures) figures.push_back({{"file", f.file}, {"title", f.title}});
+  nlohmann::json written = nlohmann::json::object();
+  for (const auto& [topic, count] : s.telemetry_written) written[topic] = count;
   nlohmann::json versions = nlohmann::json::object();
   for (const auto& [name, version] : run_versions()) versions[name] = version;
   const nlohmann::json report = {
@@ -193,7 +195,11 @@ void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
        {{"wakeup_latency", latency_json(s.wakeup_latency)},
         {"compute_time", latency_json(s.compute_time)},
         {"overruns", s.overruns}}},
-      {"telemetry", {{"samples", s.telemetry_samples}, {"overflows", s.telemetry_overflows}}},
+      {"telemetry",
+       {{"samples", s.telemetry_samples},
+        {"overflows", s.telemetry_overflows},
+        {"write_errors", s.telemetry_write_errors},
+        {"written", written}}},
       {"recording", {{"rows", s.recorded_rows}, {"lost", s.recording_lost}}},
       {"files", s.files},
       {"figures", figures},

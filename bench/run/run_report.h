@@ -46,7 +46,9 @@ struct RunSummary {
   LatencyFigures compute_time;
   std::uint64_t overruns = 0;
   std::uint64_t telemetry_samples = 0;
-  std::uint64_t telemetry_overflows = 0;
+  std::uint64_t telemetry_overflows = 0;     // samples the loop's ring dropped
+  std::uint64_t telemetry_write_errors = 0;  // DDS writes that failed (a reader that did not keep up)
+  std::vector<std::pair<std::string, std::uint64_t>> telemetry_written;  // per topic ("JointState", n)
   std::uint64_t recorded_rows = 0;
   std::uint64_t recording_lost = 0;
   std::uint64_t frames_sent = 0;

@@ -56,10 +56,16 @@ const dds_topic_descriptor_t& topic_descriptor(Topic topic) {
 dds_qos_t* make_writer_qos(Topic topic) {
   dds_qos_t* qos = dds_create_qos();
   set_reliability_and_durability(qos, topic);
-  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, writer_history_depth(topic));
+  // A stream writer keeps what a reader has not acknowledged (it is throttled, never overtakes a
+  // reader silently); the others keep their depth.
+  if (is_stream(topic)) {
+    dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+  } else {
+    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, writer_history_depth(topic));
+  }
   if (is_transient_local(topic)) {
     // Cyclone keeps for late joiners what the durability-service history says (default: the last
-    // sample per instance), not the writer's history: both get the same depth.
+    // sample per instance), not the writer's history.
     dds_qset_durability_service(qos, 0, DDS_HISTORY_KEEP_LAST, writer_history_depth(topic), DDS_LENGTH_UNLIMITED,
                                 DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   }

@@ -11,6 +11,7 @@
 // Capacity: at 500 Hz with JointState, DriveStatus and Contact every tick the loop pushes 1500
 // samples/s; 4096 slots bridge a writer thread that stalls for about 2.7 s.
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <mutex>
@@ -23,6 +24,10 @@ namespace legbench::telemetry {
 struct TelemetryQueueOptions {
   std::size_t loop_capacity = 4096;   // power of two
   std::size_t status_capacity = 256;  // power of two
+  // Lockstep only: how long try_push waits for a slot in a full loop ring before it drops the sample.
+  // Virtual time can wait for the writer thread (and through it for a slow reader); real time must
+  // not (zero, the default: never wait).
+  std::chrono::nanoseconds loop_wait_for_space{0};
 };
 
 struct TelemetryQueueCounts {
@@ -38,8 +43,12 @@ class TelemetryQueue {
   TelemetryQueue(const TelemetryQueue&) = delete;
   TelemetryQueue& operator=(const TelemetryQueue&) = delete;
 
-  // The loop thread only. False when the sample was dropped (ring full; counted).
-  bool try_push(const LoopSample& sample) noexcept { return loop_.try_push(sample); }
+  // The loop thread only. False when the sample was dropped (ring full, after loop_wait_for_space;
+  // counted).
+  bool try_push(const LoopSample& sample) noexcept {
+    if (loop_wait_for_space_.count() > 0 && loop_.size() >= loop_.capacity()) wait_for_loop_space();
+    return loop_.try_push(sample);
+  }
   // Any thread except the loop's. False when the sample was dropped (ring full; counted).
   bool post(const StatusSample& sample);
 
@@ -53,6 +62,9 @@ class TelemetryQueue {
   std::size_t status_capacity() const noexcept { return status_.capacity(); }
 
  private:
+  void wait_for_loop_space() noexcept;
+
+  std::chrono::nanoseconds loop_wait_for_space_;
   SpscRing<LoopSample> loop_;
   std::mutex status_producers_;
   SpscRing<StatusSample> status_;

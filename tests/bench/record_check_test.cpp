@@ -5,13 +5,7 @@
 // and on one whose emulated leg is unlike its model; a verdict tampered with is a disagreement (exit 4);
 // missing files are bad input (exit 2), named.
 
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -26,10 +20,9 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/run/run_recorder.h"
+#include "tests/support/background_process.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
-
-extern char** environ;
 
 namespace {
 
@@ -43,14 +36,8 @@ using legbench::test::shell_quote;
 // Bounds on waits for another process, never asserted on: they only keep a failing test from hanging.
 constexpr auto kRecorderStartBound = 30s;
 constexpr auto kRecorderEndBound = 60s;
-constexpr auto kPollStep = 20ms;
 
-// A domain no other test process uses at the same time (RunCommand takes 100..199, the telemetry tests
-// 1..200 by their own rule): 201..232, from the pid and a counter.
-std::uint32_t record_domain() {
-  static std::atomic<std::uint32_t> counter{0};
-  return 201 + (static_cast<std::uint32_t>(::getpid()) * 3 + counter.fetch_add(1)) % 32;
-}
+std::uint32_t record_domain() { return legbench::test::process_test_domain(); }
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> cells;
@@ -89,53 +76,22 @@ nlohmann::json daemon_report(const fs::path& run_folder) {
 class RecorderProcess {
  public:
   RecorderProcess(const std::string& args, const fs::path& capture_dir)
-      : out_(capture_dir / "record.out"), err_(capture_dir / "record.err") {
-    const std::string command = "cd " + shell_quote(LEGBENCH_SOURCE_DIR) + " && exec " + shell_quote(LEGBENCH_CLI) +
-                                " record " + args + " >" + shell_quote(out_.string()) + " 2>" + shell_quote(err_.string());
-    const char* argv[] = {"/bin/sh", "-c", command.c_str(), nullptr};
-    if (posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) pid_ = -1;
-  }
-  ~RecorderProcess() {
-    if (pid_ > 0 && !exit_code_) {
-      ::kill(pid_, SIGKILL);
-      int status = 0;
-      ::waitpid(pid_, &status, 0);
-    }
-  }
-  RecorderProcess(const RecorderProcess&) = delete;
-  RecorderProcess& operator=(const RecorderProcess&) = delete;
+      : process_(shell_quote(LEGBENCH_CLI) + " record " + args, capture_dir, "record", LEGBENCH_SOURCE_DIR) {}
 
-  bool started() const { return pid_ > 0; }
+  bool started() const { return process_.started(); }
   // True once its participant is up: it says so on stderr before it waits for data.
   bool wait_until_recording() const {
-    const auto bound = std::chrono::steady_clock::now() + kRecorderStartBound;
-    while (std::chrono::steady_clock::now() < bound) {
-      if (read_file(err_).find("recording domain") != std::string::npos) return true;
-      std::this_thread::sleep_for(kPollStep);
-    }
-    return false;
+    return process_.wait_for_output("recording domain", std::chrono::duration_cast<std::chrono::milliseconds>(kRecorderStartBound));
   }
   // Its exit code once it ended by itself; nullopt when it did not within the bound (then it is killed).
   std::optional<int> wait_for_exit() {
-    const auto bound = std::chrono::steady_clock::now() + kRecorderEndBound;
-    while (std::chrono::steady_clock::now() < bound) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        return exit_code_;
-      }
-      std::this_thread::sleep_for(kPollStep);
-    }
-    return std::nullopt;
+    return process_.wait_for_exit(std::chrono::duration_cast<std::chrono::milliseconds>(kRecorderEndBound));
   }
-  std::string out() const { return read_file(out_); }
-  std::string err() const { return read_file(err_); }
+  std::string out() const { return process_.out(); }
+  std::string err() const { return process_.err(); }
 
  private:
-  fs::path out_;
-  fs::path err_;
-  pid_t pid_ = -1;
-  std::optional<int> exit_code_;
+  legbench::test::BackgroundProcess process_;
 };
 
 class RecordCheck : public ::testing::Test {

@@ -217,26 +217,28 @@ TEST(DdsPublisher, LateJoinerGetsTheLatestRunStatusTheEventsTheAcceptanceResultA
   EXPECT_EQ(recorder.run_infos()[0].sample, run_info());
 }
 
-TEST(DdsPublisher, LateJoinerGetsNoStreamHistory) {
-  // The stream topics are volatile: what was written before a reader matched is not replayed.
+TEST(DdsPublisher, ALateJoinerGetsTheLastStreamSamplesFromTheirStart) {
+  // The stream topics are transient-local with a depth of kStreamHistoryDepth per run: a reader that
+  // matches after more than that many samples gets exactly the last ones, in order.
   const std::uint32_t domain = unique_domain();
-  const std::string run = unique_run_id("volatile");
+  const std::string run = unique_run_id("late");
   TelemetryQueue queue;
   DdsPublisher publisher(queue, {.domain_id = domain, .run_id = run});
-  ASSERT_TRUE(queue.try_push(joint_state(0)));
-  ASSERT_TRUE(queue.post(run_status("gait", 1)));
-  ASSERT_EQ(publisher.drain_now(), 2u);
+  const std::uint32_t written = static_cast<std::uint32_t>(kStreamHistoryDepth) + 500;
+  for (std::uint32_t i = 0; i < written; ++i) {
+    ASSERT_TRUE(queue.try_push(joint_state(i)));
+    if (i % 1000 == 999) publisher.drain_now();  // the ring holds fewer than are written
+  }
+  publisher.drain_now();
   DdsRecorder recorder({.domain_id = domain, .run_id = run});
-  // The RunStatus (transient-local) arrives; by then the JointState would have too, had it been kept.
-  ASSERT_TRUE(recorder.wait_until([](const DdsRecorder& r) { return !r.run_statuses().empty(); }, kDeliveryTimeout));
-  EXPECT_TRUE(recorder.joint_states().empty());
-  // And the next JointState, written after the match, arrives with the next seq.
-  ASSERT_TRUE(publisher.wait_for_readers(Topic::joint_state, 1, kDiscoveryTimeout));
-  ASSERT_TRUE(queue.try_push(joint_state(1)));
-  ASSERT_EQ(publisher.drain_now(), 1u);
-  ASSERT_TRUE(recorder.wait_until([](const DdsRecorder& r) { return !r.joint_states().empty(); }, kDeliveryTimeout));
-  EXPECT_EQ(recorder.joint_states()[0].seq, 1u);
-  EXPECT_EQ(recorder.joint_states()[0].sample, joint_state(1));
+  ASSERT_TRUE(recorder.wait_until(
+      [](const DdsRecorder& r) { return r.joint_states().size() >= static_cast<std::size_t>(kStreamHistoryDepth); },
+      kDeliveryTimeout));
+  ASSERT_EQ(recorder.joint_states().size(), static_cast<std::size_t>(kStreamHistoryDepth));
+  for (std::size_t k = 0; k < recorder.joint_states().size(); ++k) {
+    ASSERT_EQ(recorder.joint_states()[k].seq, written - kStreamHistoryDepth + k);
+  }
+  EXPECT_EQ(recorder.joint_states().back().sample, joint_state(written - 1));
 }
 
 TEST(DdsPublisher, RunIdTiesEachRunsSamplesTogether) {

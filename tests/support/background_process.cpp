@@ -1,0 +1,74 @@
+#include "tests/support/background_process.h"
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <thread>
+
+#include "tests/support/run_command.h"
+#include "tests/support/test_directory.h"
+
+extern char** environ;
+
+namespace legbench::test {
+
+namespace {
+constexpr auto kPollStep = std::chrono::milliseconds(20);
+}  // namespace
+
+BackgroundProcess::BackgroundProcess(const std::string& command, const std::filesystem::path& capture_dir,
+                                     const std::string& name, const std::filesystem::path& working_dir)
+    : out_(capture_dir / (name + ".out")), err_(capture_dir / (name + ".err")) {
+  const std::string line = (working_dir.empty() ? std::string() : "cd " + shell_quote(working_dir.string()) + " && ") +
+                           "exec " + command + " >" + shell_quote(out_.string()) + " 2>" + shell_quote(err_.string());
+  const char* argv[] = {"/bin/sh", "-c", line.c_str(), nullptr};
+  if (posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) pid_ = -1;
+}
+
+BackgroundProcess::~BackgroundProcess() {
+  if (pid_ > 0 && !exit_code_) {
+    ::kill(pid_, SIGKILL);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+  }
+}
+
+bool BackgroundProcess::wait_for_output(const std::string& text, std::chrono::milliseconds bound) const {
+  const auto deadline = std::chrono::steady_clock::now() + bound;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (out().find(text) != std::string::npos || err().find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(kPollStep);
+  }
+  return false;
+}
+
+void BackgroundProcess::terminate() const {
+  if (pid_ > 0 && !exit_code_) ::kill(pid_, SIGTERM);
+}
+
+std::optional<int> BackgroundProcess::wait_for_exit(std::chrono::milliseconds bound) {
+  if (exit_code_) return exit_code_;
+  const auto deadline = std::chrono::steady_clock::now() + bound;
+  while (pid_ > 0 && std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      return exit_code_;
+    }
+    std::this_thread::sleep_for(kPollStep);
+  }
+  return std::nullopt;
+}
+
+std::string BackgroundProcess::out() const { return read_file(out_); }
+std::string BackgroundProcess::err() const { return read_file(err_); }
+
+std::uint32_t process_test_domain() {
+  static std::atomic<std::uint32_t> counter{0};
+  return 201 + (static_cast<std::uint32_t>(::getpid()) * 3 + counter.fetch_add(1)) % 32;
+}
+
+}  // namespace legbench::test

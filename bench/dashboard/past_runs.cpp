@@ -3,10 +3,11 @@
 #include "bench/dashboard/past_runs.h"
 
 #include <algorithm>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
+#include "bench/config/config_error.h"
+#include "bench/dashboard/confined_directory.h"
 #include "bench/dashboard/envelope_bucket.h"
 #include "bench/dashboard/plot_streams.h"
 #include "bench/run/samples_table.h"
@@ -18,10 +19,15 @@ using nlohmann::json;
 
 namespace {
 
-std::optional<json> read_json(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  json value = json::parse(in, nullptr, /*allow_exceptions=*/false);
+// What is read of a run folder at most: a summary or an event log beyond these is not a run's.
+constexpr std::uint64_t kMaxSummaryBytes = 16ull << 20;
+constexpr std::uint64_t kMaxEventsBytes = 64ull << 20;
+constexpr std::uint64_t kMaxSamplesBytes = 512ull << 20;
+
+std::optional<json> read_json(const ConfinedDirectory& dir, const std::string& name) {
+  const std::optional<std::string> text = dir.read_file(name, kMaxSummaryBytes);
+  if (!text) return std::nullopt;
+  json value = json::parse(*text, nullptr, /*allow_exceptions=*/false);
   if (value.is_discarded()) return std::nullopt;
   return value;
 }
@@ -102,18 +108,22 @@ bool is_run_folder_name(const std::string& name) {
 
 json list_past_runs(const fs::path& runs_dir) {
   json list = json::array();
-  std::error_code error;
-  if (!fs::is_directory(runs_dir, error)) return list;
+  const std::optional<ConfinedDirectory> runs = ConfinedDirectory::open_root(runs_dir);
+  if (!runs) return list;
+  // Only what load_past_run and the file route would open: real folders (no symlinks) with a
+  // summary.json that is a regular file.
   std::vector<std::string> folders;
-  for (const fs::directory_entry& entry : fs::directory_iterator(runs_dir, error)) {
-    const std::string name = entry.path().filename().string();
-    if (entry.is_directory(error) && is_run_folder_name(name) && fs::exists(entry.path() / "summary.json", error)) {
-      folders.push_back(name);
-    }
+  for (const std::string& name : runs->directories()) {
+    if (!is_run_folder_name(name)) continue;
+    const std::optional<ConfinedDirectory> dir = runs->open_directory(name);
+    if (!dir) continue;
+    const std::vector<std::string> files = dir->regular_files();
+    if (std::binary_search(files.begin(), files.end(), "summary.json")) folders.push_back(name);
   }
   std::sort(folders.rbegin(), folders.rend());
   for (const std::string& folder : folders) {
-    const std::optional<json> summary = read_json(runs_dir / folder / "summary.json");
+    const std::optional<ConfinedDirectory> dir = runs->open_directory(folder);
+    const std::optional<json> summary = dir ? read_json(*dir, "summary.json") : std::nullopt;
     if (!summary || !summary->is_object()) {
       list.push_back({{"folder", folder}, {"error", "summary.json cannot be read"}});
       continue;
@@ -125,29 +135,40 @@ json list_past_runs(const fs::path& runs_dir) {
 
 std::optional<json> load_past_run(const fs::path& runs_dir, const std::string& folder, std::size_t max_points) {
   if (!is_run_folder_name(folder)) return std::nullopt;
-  const fs::path dir = runs_dir / folder;
-  std::error_code error;
-  if (!fs::is_directory(dir, error)) return std::nullopt;
+  const std::optional<ConfinedDirectory> runs = ConfinedDirectory::open_root(runs_dir);
+  if (!runs) return std::nullopt;
+  const std::optional<ConfinedDirectory> dir = runs->open_directory(folder);
+  if (!dir) return std::nullopt;
   json run = {{"folder", folder}};
-  run["summary"] = read_json(dir / "summary.json").value_or(json());
+  run["summary"] = read_json(*dir, "summary.json").value_or(json());
 
   json events = json::array();
-  std::ifstream events_in(dir / "events.log");
-  for (std::string line; std::getline(events_in, line);) {
-    if (!line.empty()) events.push_back(parse_event_line(line));
+  if (const std::optional<std::string> log = dir->read_file("events.log", kMaxEventsBytes)) {
+    std::istringstream events_in(*log);
+    for (std::string line; std::getline(events_in, line);) {
+      if (!line.empty()) events.push_back(parse_event_line(line));
+    }
   }
   run["events"] = std::move(events);
 
+  // The files the file route serves: plain names of regular files.
   std::vector<std::string> files;
-  for (const fs::directory_entry& entry : fs::directory_iterator(dir, error)) {
-    if (entry.is_regular_file(error)) files.push_back(entry.path().filename().string());
+  for (const std::string& name : dir->regular_files()) {
+    if (is_run_folder_name(name)) files.push_back(name);
   }
-  std::sort(files.begin(), files.end());
   run["files"] = files;
 
   json streams = json::object();
-  if (fs::exists(dir / "samples.csv", error)) {
-    const bench::SamplesTable table = bench::SamplesTable::read_csv(dir / "samples.csv");
+  if (std::binary_search(files.begin(), files.end(), "samples.csv")) {
+    OpenRefusal refusal = OpenRefusal::failed;
+    const std::optional<std::string> csv = dir->read_file("samples.csv", kMaxSamplesBytes, &refusal);
+    const std::string source = folder + "/samples.csv";
+    if (!csv) {
+      throw config::ConfigError(source + (refusal == OpenRefusal::failed ? ": cannot be read (or is larger than 512 MiB)"
+                                                                         : ": cannot be read"));
+    }
+    std::istringstream csv_in(*csv);
+    const bench::SamplesTable table = bench::SamplesTable::read_csv(csv_in, source);
     streams["joints"] = {{"names", joint_series_names()},
                          {"points", stream_points(table, kJointSeries, max_points,
                                                   [](const bench::SamplesTable& t, std::size_t r, std::span<double> out) {

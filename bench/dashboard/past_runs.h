@@ -14,13 +14,16 @@ namespace legbench::dashboard {
 
 // Every folder of `runs_dir` with a summary.json, newest first (the folder names start with the UTC
 // time): [{folder, run_id, scenario, bench, started_utc, ended_utc, passed, stop, lockstep, cycles}].
-// A summary.json that cannot be read is listed with "error". No runs_dir: an empty list.
+// A summary.json that cannot be read is listed with "error". No runs_dir: an empty list. Everything
+// is read through ConfinedDirectory (confined_directory.h): a symlinked run folder, or one whose
+// summary.json is a symlink, is not listed, as the file route would not serve it.
 nlohmann::json list_past_runs(const std::filesystem::path& runs_dir);
 
 // A folder name as listed: one path component of plain characters, nothing that leaves runs_dir.
 bool is_run_folder_name(const std::string& name);
 
-// One past run: {folder, summary, events: [{time_s, severity, source, text}], files: [...],
+// One past run: {folder, summary, events: [{time_s, severity, source, text}], files: [...] (the
+// regular files with plain names, those the file route serves),
 // streams: {joints: {names, points}, contact: {names, points}}} with at most `max_points` points per
 // stream; points are {t: [first, last], min, max, last}. nullopt when there is no such run folder.
 // config::ConfigError for a samples.csv that cannot be read.

@@ -26,8 +26,12 @@ std::vector<std::string_view> split(std::string_view line) {
 SamplesTable SamplesTable::read_csv(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw config::ConfigError(path.string() + ": cannot read the samples");
+  return read_csv(in, path.string());
+}
+
+SamplesTable SamplesTable::read_csv(std::istream& in, const std::string& source) {
   std::string line;
-  if (!std::getline(in, line)) throw config::ConfigError(path.string() + ":1: no header line");
+  if (!std::getline(in, line)) throw config::ConfigError(source + ":1: no header line");
   SamplesTable table;
   std::vector<std::vector<double>*> targets;
   int phase_index = -1;
@@ -40,7 +44,7 @@ SamplesTable SamplesTable::read_csv(const std::filesystem::path& path) {
       targets.push_back(&table.columns_[std::string(header[i])]);
     }
   }
-  if (phase_index < 0) throw config::ConfigError(path.string() + ":1: no `phase` column: not a legbench samples.csv");
+  if (phase_index < 0) throw config::ConfigError(source + ":1: no `phase` column: not a legbench samples.csv");
   std::size_t line_number = 1;
   while (std::getline(in, line)) {
     ++line_number;
@@ -49,7 +53,7 @@ SamplesTable SamplesTable::read_csv(const std::filesystem::path& path) {
     if (fields.size() != header.size()) {
       // A run cut off mid-write ends in a partial line: the rows before it stand.
       if (in.peek() == std::char_traits<char>::eof()) break;
-      throw config::ConfigError(path.string() + ":" + std::to_string(line_number) + ": " + std::to_string(fields.size()) +
+      throw config::ConfigError(source + ":" + std::to_string(line_number) + ": " + std::to_string(fields.size()) +
                                 " fields, the header has " + std::to_string(header.size()));
     }
     for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -60,7 +64,7 @@ SamplesTable SamplesTable::read_csv(const std::filesystem::path& path) {
       double value = 0.0;
       const auto [end, error] = std::from_chars(fields[i].data(), fields[i].data() + fields[i].size(), value);
       if (error != std::errc() || end != fields[i].data() + fields[i].size()) {
-        throw config::ConfigError(path.string() + ":" + std::to_string(line_number) + ": " + std::string(header[i]) +
+        throw config::ConfigError(source + ":" + std::to_string(line_number) + ": " + std::string(header[i]) +
                                   ": not a number: '" + std::string(fields[i]) + "'");
       }
       targets[i]->push_back(value);

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <iosfwd>
 #include <map>
 #include <string>
 #include <string_view>
@@ -16,6 +17,9 @@ class SamplesTable {
  public:
   // config::ConfigError naming the file and line for a file that cannot be read or a malformed row.
   static SamplesTable read_csv(const std::filesystem::path& path);
+  // The same from a stream already open (the dashboard opens a run's files itself); `source` names
+  // it in the errors.
+  static SamplesTable read_csv(std::istream& in, const std::string& source);
 
   std::size_t rows() const { return phases_.size(); }
   bool has(std::string_view column) const { return columns_.find(std::string(column)) != columns_.end(); }

@@ -27,7 +27,8 @@ endfunction()
 # The WebSocket/HTTP client of the dashboard's tests (Boost.Beast): a library of its own, so that
 # only those tests compile Beast.
 find_package(Boost 1.74 REQUIRED)
-add_library(legbench_web_test_support STATIC support/websocket_client.cpp support/headless_chromium.cpp)
+add_library(legbench_web_test_support STATIC support/websocket_client.cpp support/headless_chromium.cpp
+                                              support/raw_connection.cpp)
 target_include_directories(legbench_web_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legbench_web_test_support PUBLIC Threads::Threads nlohmann_json::nlohmann_json PRIVATE Boost::headers
                       legbench_warnings)

@@ -46,6 +46,9 @@ class ChildProcess {
   // SIGINT or SIGTERM for this process is sent on to the child as SIGTERM, and noted.
   ChildExit wait(StopSignals& signals, std::chrono::milliseconds tick, const std::function<void(double)>& on_tick);
 
+  // The child's process id (for /proc/<pid>/..., e.g. a test reading its CPU time).
+  pid_t pid() const { return pid_; }
+
  private:
   pid_t pid_ = -1;
   bool running_ = false;

@@ -131,4 +131,6 @@ void WebSocketClient::send_text(const std::string& text) {
 
 bool WebSocketClient::closed() const { return impl_->closed && impl_->inbox.empty(); }
 
+int WebSocketClient::close_code() const { return static_cast<int>(impl_->ws.reason().code); }
+
 }  // namespace legbench::test

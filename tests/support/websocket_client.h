@@ -54,6 +54,8 @@ class WebSocketClient {
   std::optional<WebSocketMessage> read(std::chrono::milliseconds timeout);
   void send_text(const std::string& text);
   bool closed() const;
+  // The code of the close frame the server sent (1000 normal, 1009 too big, ...), 0 for none yet.
+  int close_code() const;
 
  private:
   struct Impl;

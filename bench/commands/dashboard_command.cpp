@@ -3,6 +3,10 @@
 // WebSocket for Foxglove Studio / Lichtblick. Runs until SIGINT / SIGTERM.
 
 #include <poll.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdint>
 
 #include <cstdio>
 #include <filesystem>
@@ -33,9 +37,14 @@ struct DashboardCommandOptions {
   std::string chart_js;
   std::size_t client_queue = 64;
   int socket_buffer = 64 * 1024;
+  std::size_t max_connections = dashboard::DashboardOptions{}.max_connections;
+  double request_timeout_s = 10.0;
   std::string port_file;
   bool quiet = false;
 };
+
+// DDS, the files being served, the listening socket: a rough count, for the warning below.
+constexpr std::size_t kDescriptorsBesideConnections = 64;
 
 bool is_loopback(const std::string& address) {
   return address == "127.0.0.1" || address == "::1" || address.starts_with("127.");
@@ -55,6 +64,9 @@ int run_dashboard(const DashboardCommandOptions& options) {
   server_options.chart_js = options.chart_js.empty() ? dashboard::default_chart_js() : fs::path(options.chart_js);
   server_options.client_queue = options.client_queue;
   server_options.socket_send_buffer_bytes = options.socket_buffer;
+  server_options.max_connections = options.max_connections;
+  server_options.request_timeout =
+      std::chrono::milliseconds(static_cast<std::int64_t>(options.request_timeout_s * 1000.0));
   if (!fs::exists(server_options.web_dir / "index.html")) {
     std::fprintf(stderr, "legbench dashboard: no page in %s (index.html); --web DIR points at bench/dashboard/web\n",
                  server_options.web_dir.c_str());
@@ -63,6 +75,12 @@ int run_dashboard(const DashboardCommandOptions& options) {
   if (!fs::exists(server_options.chart_js)) {
     spdlog::warn("{} is missing: the page cannot plot (apt-get install libjs-chart.js; ./legbench installs it)",
                  server_options.chart_js.string());
+  }
+  if (rlimit files{}; ::getrlimit(RLIMIT_NOFILE, &files) == 0 && files.rlim_cur != RLIM_INFINITY &&
+      options.max_connections + kDescriptorsBesideConnections > files.rlim_cur) {
+    spdlog::warn("--max-connections {} is more than this process's {} file descriptors allow (ulimit -n): beyond "
+                 "that, new clients wait until one closes",
+                 options.max_connections, files.rlim_cur);
   }
   if (!is_loopback(options.bind)) {
     spdlog::warn("the dashboard listens on {}, not only on this machine: anyone who can reach it sees the telemetry{}",
@@ -128,6 +146,14 @@ void register_dashboard_command(CLI::App& app, CommandContext& context) {
                       "The kernel's send buffer per client connection, bytes: small keeps a slow client's backlog in "
                       "the counted queue above")
       ->check(CLI::Range(1024, 16 * 1024 * 1024))
+      ->capture_default_str();
+  command->add_option("--max-connections", options->max_connections,
+                      "Connections open at once (HTTP and WebSocket); one more is answered 503 and closed")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}))
+      ->capture_default_str();
+  command->add_option("--request-timeout", options->request_timeout_s,
+                      "Seconds a client has to send a request's head (and an idle connection stays open)")
+      ->check(CLI::Range(0.1, 3600.0))
       ->capture_default_str();
   command->add_option("--web", options->web, "The page's files (default: the source tree's bench/dashboard/web)")
       ->type_name("DIR");

@@ -5,15 +5,17 @@
 
 #include <sys/socket.h>
 
+#include <array>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
-#include <fstream>
+#include <cstring>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <utility>  // before Boost.Asio: its awaitable.hpp uses std::exchange
+#include <variant>
 #include <vector>
 
 #include <boost/asio.hpp>
@@ -21,7 +23,9 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "bench/dashboard/confined_directory.h"
 #include "bench/dashboard/foxglove_protocol.h"
+#include "bench/dashboard/http_request_parser.h"
 #include "bench/dashboard/live_runs.h"
 #include "bench/dashboard/outgoing_queue.h"
 #include "bench/dashboard/past_runs.h"
@@ -47,15 +51,63 @@ namespace {
 
 constexpr auto kFlushPeriod = 20ms;  // 50 plot updates a second at most
 constexpr auto kClientReportPeriod = 1s;
-constexpr auto kHttpTimeout = 30s;
+// Out of file descriptors, accept() fails at once for as long as it lasts: the server tries again
+// after this instead of at once (which spun a core until a descriptor was free).
+constexpr auto kAcceptBackoff = 100ms;
+// After a response that ends the connection, what the client still sends is read and dropped for
+// at most this long and this much, so that the close does not reset the connection under the answer.
+constexpr auto kLingerTime = 1s;
+constexpr std::size_t kLingerBytes = 64 * 1024;
+constexpr std::size_t kReadChunkBytes = 4096;
 
-std::optional<std::string> read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+// The JSON of the API and the feed: text from run folders and DDS may be any bytes; what is not
+// UTF-8 becomes U+FFFD instead of an exception out of the server's thread.
+std::string dump(const json& value) { return value.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+bool out_of_descriptors(const beast::error_code& error) {
+  if (error.category() != boost::system::system_category()) return false;
+  const int e = error.value();
+  return e == EMFILE || e == ENFILE || e == ENOBUFS || e == ENOMEM;
 }
+
+// Over the connection cap: a 503 written without waiting (an empty socket buffer has room for it),
+// what the client has sent so far read and dropped (so that the close does not reset the connection
+// before the client reads the answer), and closed at once: a refused client holds nothing.
+void refuse(tcp::socket& socket) {
+  static constexpr std::string_view kBody = "the dashboard has too many connections open: try again\n";
+  static const std::string kResponse = "HTTP/1.1 503 Service Unavailable\r\nServer: legbench dashboard\r\n"
+                                       "Retry-After: 1\r\nContent-Type: text/plain; charset=utf-8\r\n"
+                                       "Content-Length: " + std::to_string(kBody.size()) +
+                                       "\r\nConnection: close\r\n\r\n" + std::string(kBody);
+  const int fd = socket.native_handle();
+  std::array<char, kReadChunkBytes> drain{};
+  [[maybe_unused]] const ssize_t taken = ::recv(fd, drain.data(), drain.size(), MSG_DONTWAIT);
+  [[maybe_unused]] const ssize_t sent = ::send(fd, kResponse.data(), kResponse.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+  beast::error_code ignored;
+  socket.shutdown(tcp::socket::shutdown_send, ignored);
+  socket.close(ignored);
+}
+
+// A connection counted against max_connections for as long as its owner (an HTTP session, then the
+// WebSocket session it became) lives.
+class ConnectionSlot {
+ public:
+  explicit ConnectionSlot(std::size_t& open) : open_(&open) { ++*open_; }
+  ConnectionSlot(ConnectionSlot&& other) noexcept : open_(std::exchange(other.open_, nullptr)) {}
+  ConnectionSlot& operator=(ConnectionSlot&&) = delete;
+  ConnectionSlot(const ConnectionSlot&) = delete;
+  ConnectionSlot& operator=(const ConnectionSlot&) = delete;
+  ~ConnectionSlot() {
+    if (open_) --*open_;
+  }
+
+ private:
+  std::size_t* open_;
+};
+
+using StringResponse = http::response<http::string_body>;
+using FileResponse = http::response<http::file_body>;
+using Response = std::variant<StringResponse, FileResponse>;
 
 // Beast's string_view is Boost's.
 std::string_view view(boost::beast::string_view text) { return {text.data(), text.size()}; }
@@ -72,6 +124,16 @@ std::string content_type(const fs::path& path) {
     return "text/plain; charset=utf-8";
   }
   return "application/octet-stream";
+}
+
+// A file that `components` name below `root` (folders, then the file), as ConfinedDirectory opens
+// it: inside root, reached without a symlink, a regular file.
+std::optional<ConfinedFile> open_below(const fs::path& root, const std::vector<std::string>& components,
+                                       OpenRefusal& refusal) {
+  std::optional<ConfinedDirectory> dir = ConfinedDirectory::open_root(root, &refusal);
+  for (std::size_t i = 0; dir && i + 1 < components.size(); ++i) dir = dir->open_directory(components[i], &refusal);
+  if (!dir || components.empty()) return std::nullopt;
+  return dir->open_file(components.back(), &refusal);
 }
 
 }  // namespace
@@ -99,11 +161,15 @@ class DashboardServer::Impl {
   void remove_session(int id) { sessions_.erase(id); }
   std::vector<FeedMessage> snapshot() const { return live_.snapshot(); }
   int next_session_id() { return ++last_session_id_; }
-  http::response<http::string_body> respond(const http::request<http::string_body>& request);
+  Response respond(const http::request<http::string_body>& request);
   bool authorized(const http::request<http::string_body>& request) const;
 
  private:
   void accept();
+  void accept_later();
+  // A file of a folder (the page's, a run's): 404 for anything ConfinedDirectory does not open.
+  Response file(const http::request<http::string_body>& request, const fs::path& root,
+                const std::vector<std::string>& components, bool from_a_run);
   void flush_timer();
   void report_timer();
   void broadcast(const std::vector<FeedMessage>& messages);
@@ -111,10 +177,15 @@ class DashboardServer::Impl {
   json clients() const;
 
   DashboardOptions options_;
+  // Before io_: the sessions that its destructor destroys give their slots back to it.
+  std::size_t connections_ = 0;
+  std::uint64_t refused_ = 0;      // connections refused over the cap, since the start
+  bool accept_starved_ = false;    // accept() is out of descriptors (logged once per episode)
   net::io_context io_;
   tcp::acceptor acceptor_;
   net::steady_timer flush_{io_};
   net::steady_timer report_{io_};
+  net::steady_timer accept_backoff_{io_};
   std::uint16_t port_ = 0;
   LiveRuns live_;
   std::map<int, std::weak_ptr<Session>> sessions_;
@@ -127,8 +198,8 @@ class Session : public std::enable_shared_from_this<Session> {
  public:
   enum class Kind { feed, foxglove };
 
-  Session(tcp::socket&& socket, DashboardServer::Impl& server, Kind kind)
-      : ws_(std::move(socket)), server_(server), kind_(kind), id_(server.next_session_id()),
+  Session(tcp::socket&& socket, ConnectionSlot slot, DashboardServer::Impl& server, Kind kind)
+      : ws_(std::move(socket)), slot_(std::move(slot)), server_(server), kind_(kind), id_(server.next_session_id()),
         queue_(server.options().client_queue, server.options().client_queue_total) {}
 
   int id() const { return id_; }
@@ -141,6 +212,9 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void start(http::request<http::string_body> request) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    // A message (or one frame) larger than this closes the connection with 1009 (message too big)
+    // before its payload is read: nothing a client sends is buffered without bound.
+    ws_.read_message_max(server_.options().websocket_message_max_bytes);
     const Kind kind = kind_;
     ws_.set_option(websocket::stream_base::decorator([kind](websocket::response_type& response) {
       response.set(http::field::server, "legbench dashboard");
@@ -245,6 +319,7 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   websocket::stream<beast::tcp_stream> ws_;
+  ConnectionSlot slot_;
   DashboardServer::Impl& server_;
   Kind kind_;
   int id_;
@@ -260,59 +335,164 @@ class Session : public std::enable_shared_from_this<Session> {
 
 // ---- HTTP ---------------------------------------------------------------------------------------
 
+// One connection's requests, one after the other: the head read until parse_http_request has it
+// (or an error to answer), then the response, written as the client takes it. The request's time
+// runs from the start of the wait for it: a slow sender or an idle keep-alive connection is closed
+// after request_timeout; a response that makes no progress for write_stall_timeout is given up.
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket&& socket, DashboardServer::Impl& server) : stream_(std::move(socket)), server_(server) {}
+  HttpSession(tcp::socket&& socket, ConnectionSlot slot, DashboardServer::Impl& server)
+      : stream_(std::move(socket)), slot_(std::move(slot)), server_(server) {}
 
-  void run() { read(); }
+  void run() { next_request(); }
 
  private:
-  void read() {
-    request_ = {};
-    stream_.expires_after(kHttpTimeout);
-    http::async_read(stream_, buffer_, request_,
-                     [self = shared_from_this()](beast::error_code error, std::size_t) { self->on_read(error); });
+  void next_request() {
+    stream_.expires_after(server_.options().request_timeout);
+    head_end_scanned_ = 0;
+    if (!pending_.empty() && head_may_be_in(0) && take_head()) return;
+    read_some();
   }
 
-  void on_read(beast::error_code error) {
-    if (error) {
-      beast::error_code ignored;
-      stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
-      return;
+  void read_some() {
+    stream_.async_read_some(net::buffer(chunk_), [self = shared_from_this()](beast::error_code error, std::size_t n) {
+      self->on_read(error, n);
+    });
+  }
+
+  void on_read(beast::error_code error, std::size_t n) {
+    if (error) return;  // closed, reset or timed out: the socket goes with this session
+    const std::size_t from = pending_.size();
+    pending_.append(chunk_.data(), n);
+    if (head_may_be_in(from) && take_head()) return;
+    read_some();
+  }
+
+  // Whether parsing is worth it: the end of a head has come (a blank line), or the bytes are past
+  // a limit. Scanning only what is new keeps a client that sends a byte at a time from costing
+  // a parse of everything so far per byte.
+  bool head_may_be_in(std::size_t from) {
+    const HttpLimits& limits = server_.options().http_limits;
+    if (pending_.size() >= limits.head_bytes) return true;
+    const std::size_t begin = std::max(from, head_end_scanned_);
+    for (std::size_t i = begin; i < pending_.size(); ++i) {
+      if (pending_[i] != '\n') continue;
+      if (i >= 1 && pending_[i - 1] == '\n') return true;
+      if (i >= 2 && pending_[i - 1] == '\r' && pending_[i - 2] == '\n') return true;
+      if (first_line_bytes_ == 0) first_line_bytes_ = i + 1;
     }
-    if (websocket::is_upgrade(request_) && server_.authorized(request_)) {
+    head_end_scanned_ = pending_.size();
+    return first_line_bytes_ == 0 && pending_.size() > limits.request_line_bytes;
+  }
+
+  // Parses what has been read: false to read more, true when the session has taken it from there.
+  bool take_head() {
+    HttpParse parse = parse_http_request(pending_, server_.options().http_limits);
+    if (std::holds_alternative<HttpIncomplete>(parse)) return false;
+    if (const auto* refused = std::get_if<HttpRequestError>(&parse)) {
+      // The rest of the connection cannot be told apart from this request: answered, then closed.
+      StringResponse response{refused->status, 11};
+      response.set(http::field::server, "legbench dashboard");
+      response.set(http::field::content_type, "text/plain; charset=utf-8");
+      response.set("X-Content-Type-Options", "nosniff");
+      response.keep_alive(false);
+      response.body() = refused->reason + "\n";
+      response.prepare_payload();
+      write(std::make_shared<StringResponse>(std::move(response)));
+      return true;
+    }
+    HttpRequestHead& head = std::get<HttpRequestHead>(parse);
+    pending_.erase(0, head.head_bytes);
+    first_line_bytes_ = 0;
+    head_end_scanned_ = 0;
+    request_ = std::move(head.request);
+    if (!head.has_body && websocket::is_upgrade(request_) && server_.authorized(request_)) {
       const RequestTarget target = parse_request_target(view(request_.target()));
       const bool foxglove = offers_subprotocol(view(request_[http::field::sec_websocket_protocol]), foxglove::kSubprotocol);
       if (foxglove || target.path == "/ws") {
         stream_.expires_never();
-        auto session = std::make_shared<Session>(stream_.release_socket(), server_,
+        auto session = std::make_shared<Session>(stream_.release_socket(), std::move(slot_), server_,
                                                  foxglove ? Session::Kind::foxglove : Session::Kind::feed);
         session->start(std::move(request_));
-        return;
+        return true;
       }
     }
-    response_ = std::make_shared<http::response<http::string_body>>(server_.respond(request_));
-    http::async_write(stream_, *response_, [self = shared_from_this()](beast::error_code write_error, std::size_t) {
-      self->on_write(write_error);
+    Response response = respond();
+    std::visit(
+        [&](auto& r) {
+          // The dashboard reads no request bodies: after one, the connection's bytes are not requests.
+          if (head.has_body) r.keep_alive(false);
+          write(std::make_shared<std::decay_t<decltype(r)>>(std::move(r)));
+        },
+        response);
+    return true;
+  }
+
+  // The server's answer; a 500 for whatever it throws, which would otherwise end the server's thread.
+  Response respond() {
+    try {
+      return server_.respond(request_);
+    } catch (const std::exception& error) {
+      spdlog::error("dashboard: {} {}: {}", view(request_.method_string()), view(request_.target()), error.what());
+      StringResponse response{http::status::internal_server_error, request_.version()};
+      response.set(http::field::content_type, "text/plain; charset=utf-8");
+      response.keep_alive(false);
+      response.body() = "the dashboard could not answer this request\n";
+      response.prepare_payload();
+      return response;
+    }
+  }
+
+  template <class Body>
+  void write(std::shared_ptr<http::response<Body>> response) {
+    write_some(response, std::make_shared<http::response_serializer<Body>>(*response));
+  }
+
+  // A piece at a time, so that the stall timeout is the time without progress, not the whole
+  // transfer's (a large samples.csv to a slow client).
+  template <class Body>
+  void write_some(std::shared_ptr<http::response<Body>> response,
+                  std::shared_ptr<http::response_serializer<Body>> serializer) {
+    stream_.expires_after(server_.options().write_stall_timeout);
+    http::async_write_some(stream_, *serializer,
+                           [self = shared_from_this(), response, serializer](beast::error_code error, std::size_t) {
+                             if (error) return;
+                             if (!serializer->is_done()) {
+                               self->write_some(response, serializer);
+                             } else if (response->keep_alive()) {
+                               self->next_request();
+                             } else {
+                               self->linger();
+                             }
+                           });
+  }
+
+  // The response is out and the connection ends: no more sending, and what the client still sends
+  // is read and dropped (bounded) until it closes its side, so that the close does not reset the
+  // connection before the client has read the response.
+  void linger() {
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    stream_.expires_after(kLingerTime);
+    drain();
+  }
+
+  void drain() {
+    stream_.async_read_some(net::buffer(chunk_), [self = shared_from_this()](beast::error_code error, std::size_t n) {
+      self->lingered_bytes_ += n;
+      if (!error && self->lingered_bytes_ < kLingerBytes) self->drain();
     });
   }
 
-  void on_write(beast::error_code error) {
-    const bool again = !error && response_->keep_alive();
-    response_.reset();
-    if (again) {
-      read();
-    } else {
-      beast::error_code ignored;
-      stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
-    }
-  }
-
   beast::tcp_stream stream_;
+  ConnectionSlot slot_;
   DashboardServer::Impl& server_;
-  beast::flat_buffer buffer_;
+  std::array<char, kReadChunkBytes> chunk_{};
+  std::string pending_;  // read, not yet parsed: a request head, maybe the start of the next one
+  std::size_t head_end_scanned_ = 0;  // pending_ before this has no end of a head in it
+  std::size_t first_line_bytes_ = 0;  // the request line with its end of line (0: not ended yet)
+  std::size_t lingered_bytes_ = 0;
   http::request<http::string_body> request_;
-  std::shared_ptr<http::response<http::string_body>> response_;
 };
 
 // ---- the server ---------------------------------------------------------------------------------
@@ -349,13 +529,42 @@ void DashboardServer::Impl::stop() {
 
 void DashboardServer::Impl::accept() {
   acceptor_.async_accept([this](beast::error_code error, tcp::socket socket) {
-    if (!error) {
+    if (!acceptor_.is_open() || error == net::error::operation_aborted) return;
+    if (error) {
+      if (out_of_descriptors(error)) {
+        if (!accept_starved_) {
+          spdlog::warn("dashboard: out of file descriptors with {} connections open ({}): new clients wait", connections_,
+                       error.message());
+        }
+        accept_starved_ = true;
+        accept_later();
+        return;
+      }
+      accept();  // that client's trouble (e.g. it reset before it was accepted), not the server's
+      return;
+    }
+    if (accept_starved_) spdlog::info("dashboard: accepting again ({} connections open)", connections_);
+    accept_starved_ = false;
+    if (connections_ >= options_.max_connections) {
+      if (refused_++ % 1000 == 0) {
+        spdlog::warn("dashboard: {} connections open, the most it takes: refused with 503 ({} so far)", connections_,
+                     refused_);
+      }
+      refuse(socket);
+    } else {
       beast::error_code ignored;
       socket.set_option(net::socket_base::send_buffer_size(options_.socket_send_buffer_bytes), ignored);
       socket.set_option(tcp::no_delay(true), ignored);
-      std::make_shared<HttpSession>(std::move(socket), *this)->run();
+      std::make_shared<HttpSession>(std::move(socket), ConnectionSlot(connections_), *this)->run();
     }
-    if (acceptor_.is_open()) accept();
+    accept();
+  });
+}
+
+void DashboardServer::Impl::accept_later() {
+  accept_backoff_.expires_after(kAcceptBackoff);
+  accept_backoff_.async_wait([this](beast::error_code error) {
+    if (!error) accept();
   });
 }
 
@@ -401,7 +610,7 @@ void DashboardServer::Impl::broadcast_foxglove(const telemetry::ReceivedBatch& b
     // The stream topics may be dropped for a slow client; what happens in a run may not.
     const bool droppable = !telemetry::is_transient_local(topic);
     for (const auto& sample : samples) {
-      const std::string payload = to_json(sample).dump();
+      const std::string payload = dump(to_json(sample));
       const auto timestamp = static_cast<std::uint64_t>(sample.source_time_ns);
       for (const auto& s : subscribers) {
         for (const std::uint32_t id : s->subscriptions().of(topic)) {
@@ -461,7 +670,11 @@ json DashboardServer::Impl::clients() const {
                     {"sent", s->sent()},
                     {"drops", s->drops()}});
   }
-  return {{"clients", std::move(list)}, {"daemons", matched_daemons_.load()}};
+  return {{"clients", std::move(list)},
+          {"daemons", matched_daemons_.load()},
+          {"connections", connections_},
+          {"max_connections", options_.max_connections},
+          {"refused", refused_}};
 }
 
 bool DashboardServer::Impl::authorized(const http::request<http::string_body>& request) const {
@@ -476,13 +689,57 @@ bool DashboardServer::Impl::authorized(const http::request<http::string_body>& r
          equal_in_constant_time(authorization.substr(kBearer.size()), options_.token);
 }
 
-http::response<http::string_body> DashboardServer::Impl::respond(const http::request<http::string_body>& request) {
+namespace {
+
+// Every response's headers. nosniff: a run's text files are never taken for HTML or script.
+template <class Body>
+void common_headers(http::response<Body>& response, const http::request<http::string_body>& request,
+                    const std::string& type) {
+  response.set(http::field::server, "legbench dashboard");
+  response.set(http::field::content_type, type);
+  response.set(http::field::cache_control, "no-store");
+  response.set("X-Content-Type-Options", "nosniff");
+  response.keep_alive(request.keep_alive());
+}
+
+// A run's files are whatever is in its folder: an HTML or SVG file there opens sandboxed (no
+// script, an origin of its own), so that it cannot act as the dashboard's page. The reports the
+// daemon writes need neither script nor anything but their inline style and data: figures.
+constexpr const char* kRunFilePolicy = "sandbox; default-src 'none'; img-src data:; style-src 'unsafe-inline'";
+
+}  // namespace
+
+Response DashboardServer::Impl::file(const http::request<http::string_body>& request, const fs::path& root,
+                                     const std::vector<std::string>& components, bool from_a_run) {
+  OpenRefusal refusal = OpenRefusal::missing;
+  std::optional<ConfinedFile> opened = open_below(root, components, refusal);
+  if (!opened) {
+    StringResponse response{refusal == OpenRefusal::out_of_descriptors ? http::status::service_unavailable
+                                                                       : http::status::not_found,
+                            request.version()};
+    common_headers(response, request, "text/plain; charset=utf-8");
+    // 404 for a symlink, a FIFO or a folder as for a missing name: the client learns nothing of
+    // what lies outside the folders served.
+    response.body() = refusal == OpenRefusal::out_of_descriptors ? "the dashboard is out of file descriptors\n"
+                                                                 : "not found: " + components.back() + "\n";
+    response.prepare_payload();
+    return response;
+  }
+  FileResponse response{http::status::ok, request.version()};
+  common_headers(response, request, content_type(components.back()));
+  if (from_a_run) response.set("Content-Security-Policy", kRunFilePolicy);
+  beast::file_posix body_file;
+  body_file.native_handle(opened->fd.release());
+  beast::error_code error;
+  response.body().reset(std::move(body_file), error);
+  response.prepare_payload();
+  return response;
+}
+
+Response DashboardServer::Impl::respond(const http::request<http::string_body>& request) {
   const auto reply = [&](http::status status, std::string body, const std::string& type) {
-    http::response<http::string_body> response{status, request.version()};
-    response.set(http::field::server, "legbench dashboard");
-    response.set(http::field::content_type, type);
-    response.set(http::field::cache_control, "no-store");
-    response.keep_alive(request.keep_alive());
+    StringResponse response{status, request.version()};
+    common_headers(response, request, type);
     response.body() = std::move(body);
     response.prepare_payload();
     return response;
@@ -490,12 +747,7 @@ http::response<http::string_body> DashboardServer::Impl::respond(const http::req
   const auto text = [&](http::status status, const std::string& body) {
     return reply(status, body + "\n", "text/plain; charset=utf-8");
   };
-  const auto file = [&](const fs::path& path) {
-    const std::optional<std::string> body = read_file(path);
-    if (!body) return text(http::status::not_found, "not found: " + path.filename().string());
-    return reply(http::status::ok, *body, content_type(path));
-  };
-  const auto api = [&](const json& value) { return reply(http::status::ok, value.dump(), "application/json"); };
+  const auto api = [&](const json& value) { return reply(http::status::ok, dump(value), "application/json"); };
 
   if (!authorized(request)) {
     auto response = text(http::status::unauthorized, "a token is needed: ?token=... or \"Authorization: Bearer ...\"");
@@ -509,14 +761,20 @@ http::response<http::string_body> DashboardServer::Impl::respond(const http::req
   }
   const RequestTarget target = parse_request_target(view(request.target()));
   const std::vector<std::string> parts = path_parts(target.path);
-  if (target.path == "/" || target.path == "/index.html") return file(options_.web_dir / "index.html");
-  if (parts.size() == 2 && parts[0] == "static" && is_run_folder_name(parts[1])) return file(options_.web_dir / parts[1]);
+  if (target.path == "/" || target.path == "/index.html") return file(request, options_.web_dir, {"index.html"}, false);
+  if (parts.size() == 2 && parts[0] == "static" && is_run_folder_name(parts[1])) {
+    return file(request, options_.web_dir, {parts[1]}, false);
+  }
   if (target.path == "/vendor/chart.js") {
-    if (!fs::exists(options_.chart_js)) {
+    // The operator's file (Debian's is reached through symlinks of its own): followed, but still
+    // only a regular file.
+    if (!fs::is_regular_file(options_.chart_js)) {
       return text(http::status::not_found,
                   options_.chart_js.string() + " is missing: apt-get install libjs-chart.js (./legbench does)");
     }
-    return file(options_.chart_js);
+    std::error_code error;
+    const fs::path chart = fs::canonical(options_.chart_js, error);
+    return file(request, chart.parent_path(), {chart.filename().string()}, false);
   }
   if (target.path == "/api/live") return api({{"runs", live_.summary()}, {"daemons", matched_daemons_.load()}});
   if (target.path == "/api/clients") return api(clients());
@@ -531,7 +789,7 @@ http::response<http::string_body> DashboardServer::Impl::respond(const http::req
     }
   }
   if (parts.size() == 3 && parts[0] == "runs" && is_run_folder_name(parts[1]) && is_run_folder_name(parts[2])) {
-    return file(options_.runs_dir / parts[1] / parts[2]);
+    return file(request, options_.runs_dir, {parts[1], parts[2]}, true);
   }
   return text(http::status::not_found, "not found: " + std::string(target.path));
 }

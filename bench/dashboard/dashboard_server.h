@@ -14,14 +14,18 @@
 //   WS  any path, subprotocol foxglove.websocket.v1: Foxglove Studio / Lichtblick (foxglove_protocol.h)
 //
 // With a token, every request must carry it (?token=..., or "Authorization: Bearer ..."), else 401.
+// Files are served only when they are regular files inside their folder, reached without a symlink
+// (confined_directory.h); anything else is 404, as if it were not there.
 // Samples come from another thread through deliver(); the server's own thread does everything else.
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
 
+#include "bench/dashboard/http_limits.h"
 #include "bench/telemetry/dds_recorder.h"
 
 namespace legbench::dashboard {
@@ -43,6 +47,18 @@ struct DashboardOptions {
   // The kernel's send buffer per connection: small, so that a slow client's backlog stays in the
   // bounded queue above (counted, dropped oldest first) instead of ageing in a large socket buffer.
   int socket_send_buffer_bytes = 64 * 1024;
+
+  // Limits, so that no client (or many) can take the server's descriptors, memory or thread.
+  // Connections open at once, HTTP and WebSocket: one more is answered 503 and closed at once.
+  std::size_t max_connections = 256;
+  // A request head must be in within this of the connection (or its previous response): slow
+  // senders and idle keep-alive connections are closed.
+  std::chrono::milliseconds request_timeout{10'000};
+  // A response that makes no progress for this long (a client that does not read) is given up.
+  std::chrono::milliseconds write_stall_timeout{30'000};
+  HttpLimits http_limits;  // 414 / 431 (http_request_parser.h)
+  // The largest WebSocket message (and so frame) taken from a client: closed with 1009 beyond it.
+  std::size_t websocket_message_max_bytes = 64 * 1024;
 };
 
 class DashboardServer {

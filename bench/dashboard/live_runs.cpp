@@ -17,7 +17,10 @@ namespace {
 
 constexpr double kNsPerS = 1e9;
 
-FeedMessage message(const json& value, bool droppable) { return {value.dump(), droppable}; }
+// Text from DDS may be any bytes: what is not UTF-8 becomes U+FFFD (dump() would throw).
+FeedMessage message(const json& value, bool droppable) {
+  return {value.dump(-1, ' ', false, json::error_handler_t::replace), droppable};
+}
 
 json series_message(const std::string& run, const char* stream, json points) {
   return {{"type", "series"}, {"run", run}, {"stream", stream}, {"points", std::move(points)}};

@@ -455,7 +455,10 @@
   function route() {
     const match = /^#past=(.+)$/.exec(location.hash);
     if (match) {
-      showPastRun(decodeURIComponent(match[1]));
+      // A hand-typed hash may not be valid percent-encoding: then it is taken as it is.
+      let folder = match[1];
+      try { folder = decodeURIComponent(folder); } catch (error) { /* as typed */ }
+      showPastRun(folder);
     } else {
       state.mode = 'live';
       $('view-title').textContent = 'live';

@@ -12,6 +12,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <future>
 #include <memory>
 #include <optional>
@@ -470,6 +471,45 @@ namespace {
 
 // report.html alone, copied away from its run folder and opened with the network off, draws every
 // figure of the run and shows the verdict and the checks: it is self-contained.
+TEST_F(Browser, TextFromARunFolderIsShownAsTextNeverAsMarkup) {
+  // Given a run folder that someone else wrote: markup and quotes in its scenario, bench, run id,
+  // check names, units and events (issue 13)
+  const std::string folder = "20260101T000000Z-markup";
+  const std::string scenario = R"(<img src=x onerror="window.injected='scenario'">'quoted")";
+  const std::string bench = "<svg onload=\"window.injected='bench'\"></svg>";
+  const std::string event = "<script>window.injected='event'</script> & \"quoted\" <b>bold</b>";
+  const json summary = {
+      {"run_id", "<i>run</i>"}, {"bench", bench}, {"scenario", {{"name", scenario}}}, {"cycles", 1},
+      {"verdict", {{"passed", false},
+                   {"checks", {{{"name", "<u onmouseover=\"window.injected='check'\">check</u>"}, {"measured", 1.5},
+                                {"limit", 1.0}, {"passed", false}, {"unit", "<sup>N</sup>"}}}}}}};
+  fs::create_directories(runs_ / folder);
+  std::ofstream(runs_ / folder / "summary.json") << summary.dump();
+  std::ofstream(runs_ / folder / "events.log") << "0.500000 fault drive.knee: " << event << "\n";
+  ASSERT_NO_FATAL_FAILURE(start_dashboard(65));
+
+  // When the page opens it as a past run
+  ASSERT_NO_FATAL_FAILURE(open_page(url_ + "#past=" + folder));
+  ASSERT_TRUE(eventually("window.legbench.mode === 'past' && window.legbench.past !== null"));
+
+  // Then every one of those strings is the text of its place, and none became an element or ran
+  const auto text_of = [](const std::string& selector) {
+    return "document.querySelector(" + js_string(selector) + ").textContent";
+  };
+  EXPECT_TRUE(eventually(text_of("#scenario") + " === " + js_string(scenario)));
+  EXPECT_TRUE(eventually(text_of("#bench") + " === " + js_string(bench)));
+  EXPECT_TRUE(eventually(text_of("#run-id") + " === " + js_string("<i>run</i>")));
+  EXPECT_TRUE(eventually(text_of("#events li") + ".includes(" + js_string("drive.knee: " + event) + ")"));
+  EXPECT_TRUE(eventually(text_of("#checks tbody td") + ".startsWith('<u ')"));
+  EXPECT_TRUE(eventually(text_of("#checks tbody tr") + ".includes('<sup>N</sup>')"));
+  const json elements = evaluate(
+      "[...document.querySelectorAll('#run-id *, #bench *, #scenario *, #events li *, #checks td *, img, script:not([src])')]"
+      ".map((e) => e.outerHTML)");
+  EXPECT_TRUE(elements.empty()) << "elements made of the run's text: " << elements.dump();
+  EXPECT_TRUE(evaluate("window.injected === undefined").get<bool>()) << evaluate("String(window.injected)").dump();
+  EXPECT_TRUE(page_->exceptions().empty()) << "the page threw:\n" << page_->log_text();
+}
+
 TEST_F(Browser, TheHtmlReportOpensOfflineAndShowsItsFigures) {
   const FinishedRun run = lockstep_run("--cycles 1", "run");
   ASSERT_EQ(run.cli.exit_code, 0) << run.describe();

@@ -111,19 +111,16 @@ json list_past_runs(const fs::path& runs_dir) {
   const std::optional<ConfinedDirectory> runs = ConfinedDirectory::open_root(runs_dir);
   if (!runs) return list;
   // Only what load_past_run and the file route would open: real folders (no symlinks) with a
-  // summary.json that is a regular file.
-  std::vector<std::string> folders;
-  for (const std::string& name : runs->directories()) {
-    if (!is_run_folder_name(name)) continue;
-    const std::optional<ConfinedDirectory> dir = runs->open_directory(name);
-    if (!dir) continue;
-    const std::vector<std::string> files = dir->regular_files();
-    if (std::binary_search(files.begin(), files.end(), "summary.json")) folders.push_back(name);
-  }
+  // summary.json that is a regular file. Newest first: the names start with the UTC time.
+  std::vector<std::string> folders = runs->directories();
   std::sort(folders.rbegin(), folders.rend());
   for (const std::string& folder : folders) {
+    if (!is_run_folder_name(folder)) continue;
     const std::optional<ConfinedDirectory> dir = runs->open_directory(folder);
-    const std::optional<json> summary = dir ? read_json(*dir, "summary.json") : std::nullopt;
+    if (!dir) continue;
+    const std::vector<std::string> files = dir->regular_files();
+    if (!std::binary_search(files.begin(), files.end(), "summary.json")) continue;
+    const std::optional<json> summary = read_json(*dir, "summary.json");
     if (!summary || !summary->is_object()) {
       list.push_back({{"folder", folder}, {"error", "summary.json cannot be read"}});
       continue;
@@ -160,13 +157,9 @@ std::optional<json> load_past_run(const fs::path& runs_dir, const std::string& f
 
   json streams = json::object();
   if (std::binary_search(files.begin(), files.end(), "samples.csv")) {
-    OpenRefusal refusal = OpenRefusal::failed;
-    const std::optional<std::string> csv = dir->read_file("samples.csv", kMaxSamplesBytes, &refusal);
+    const std::optional<std::string> csv = dir->read_file("samples.csv", kMaxSamplesBytes);
     const std::string source = folder + "/samples.csv";
-    if (!csv) {
-      throw config::ConfigError(source + (refusal == OpenRefusal::failed ? ": cannot be read (or is larger than 512 MiB)"
-                                                                         : ": cannot be read"));
-    }
+    if (!csv) throw config::ConfigError(source + ": cannot be read (or is larger than 512 MiB)");
     std::istringstream csv_in(*csv);
     const bench::SamplesTable table = bench::SamplesTable::read_csv(csv_in, source);
     streams["joints"] = {{"names", joint_series_names()},

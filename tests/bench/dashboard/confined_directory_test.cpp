@@ -6,8 +6,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -124,6 +126,42 @@ TEST_F(ConfinedDirectoryTest, TheRootItselfMayBeASymlink) {
   OpenRefusal refusal{};
   EXPECT_FALSE(ConfinedDirectory::open_root(dir_.dir() / "nothing", &refusal).has_value());
   EXPECT_EQ(refusal, OpenRefusal::missing);
+}
+
+TEST_F(ConfinedDirectoryTest, ANameSwappedForASymlinkMeanwhileNeverEscapes) {
+  // Another thread swaps x.log, atomically (rename), between a regular file and a symlink to a file
+  // outside, while this one reads it: every read is the regular file's text or a refusal.
+  write(root_ / "run-a" / "plain.tmp", "inside\n");
+  fs::create_symlink(dir_.dir() / "secret.txt", root_ / "run-a" / "link.tmp");
+  const fs::path target = root_ / "run-a" / "x.log";
+  fs::copy_file(root_ / "run-a" / "plain.tmp", target);
+  // A jthread: stopped and joined when the test returns, also from a failed ASSERT.
+  std::jthread swapper([&](std::stop_token stop) {
+    for (int i = 0; !stop.stop_requested(); ++i) {
+      const fs::path from = root_ / "run-a" / (i % 2 ? "plain.tmp" : "link.tmp");
+      const fs::path copy = root_ / "run-a" / "next.tmp";
+      std::error_code ignored;
+      fs::remove(copy, ignored);
+      if (i % 2) fs::copy_file(from, copy, ignored);
+      else fs::create_symlink(dir_.dir() / "secret.txt", copy, ignored);
+      fs::rename(copy, target, ignored);
+    }
+  });
+  const auto run = root().open_directory("run-a");
+  ASSERT_TRUE(run.has_value());
+  int served = 0, refused = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const std::optional<std::string> text = run->read_file("x.log", 1000);
+    if (!text) {
+      ++refused;
+      continue;
+    }
+    ++served;
+    ASSERT_NE(*text, "outside the runs folder\n") << "read through the symlink at read " << i;
+  }
+  swapper.request_stop();
+  swapper.join();
+  std::printf("[ swapped  ] 20000 reads while the name was swapped: %d served, %d refused\n", served, refused);
 }
 
 TEST_F(ConfinedDirectoryTest, PastRunsListAndDescribeOnlyWhatIsServed) {

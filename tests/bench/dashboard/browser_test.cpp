@@ -396,6 +396,16 @@ TEST_F(Browser, APastRunShowsItsPlotsAndFiles) {
   EXPECT_TRUE(page_->exceptions().empty()) << "the page threw:\n" << page_->log_text();
 
   screenshot("dashboard-past.png");
+
+  // and its HTML report, opened from the dashboard as a run's file (sandboxed: no script, an origin
+  // of its own), shows its figures and verdict
+  const std::size_t figures = run.summary.value("figures", json::array()).size();
+  ASSERT_GT(figures, 0u) << "the run drew no figures (gnuplot?)";
+  page_->navigate(url_ + "runs/" + folder + "/report.html");
+  EXPECT_TRUE(eventually("document.images.length === " + std::to_string(figures) +
+                         " && [...document.images].every((i) => i.complete && i.naturalWidth > 0)"));
+  EXPECT_EQ(evaluate("document.querySelector('#verdict').textContent"), "PASS");
+  EXPECT_EQ(evaluate("String(window.origin)"), "null") << "the report has the dashboard's origin";
 }
 
 TEST_F(Browser, AFaultIsShownInRed) {

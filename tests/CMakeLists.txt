@@ -24,8 +24,8 @@ function(legbench_test_folder name folder)
                        PROPERTIES TIMEOUT 300)
 endfunction()
 
-# The WebSocket/HTTP client of the dashboard's tests (Boost.Beast): a library of its own, so that
-# only those tests compile Beast.
+# The WebSocket/HTTP client of the dashboard's tests (Boost.Beast) and their raw TCP client (bytes
+# no HTTP library sends): a library of its own, so that only those tests compile Beast.
 find_package(Boost 1.74 REQUIRED)
 add_library(legbench_web_test_support STATIC support/websocket_client.cpp support/headless_chromium.cpp
                                               support/raw_connection.cpp)

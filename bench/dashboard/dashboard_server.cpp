@@ -767,11 +767,11 @@ Response DashboardServer::Impl::respond(const http::request<http::string_body>& 
   if (target.path == "/vendor/chart.js") {
     // The operator's file (Debian's is reached through symlinks of its own): followed, but still
     // only a regular file.
-    if (!fs::is_regular_file(options_.chart_js)) {
+    std::error_code error;
+    if (!fs::is_regular_file(options_.chart_js, error)) {
       return text(http::status::not_found,
                   options_.chart_js.string() + " is missing: apt-get install libjs-chart.js (./legbench does)");
     }
-    std::error_code error;
     const fs::path chart = fs::canonical(options_.chart_js, error);
     return file(request, chart.parent_path(), {chart.filename().string()}, false);
   }

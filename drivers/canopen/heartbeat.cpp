@@ -65,6 +65,11 @@ std::optional<HeartbeatEvent> HeartbeatConsumer::check(nanoseconds now) {
   return HeartbeatEvent{HeartbeatEvent::Kind::timeout, producer_, last_state_, std::nullopt, now};
 }
 
+void HeartbeatConsumer::watch_from(nanoseconds now) {
+  last_heartbeat_ = now;
+  timed_out_ = false;
+}
+
 // ---- producer --------------------------------------------------------------------------------
 
 HeartbeatProducer::HeartbeatProducer(NodeId node, nanoseconds period, NmtState state)

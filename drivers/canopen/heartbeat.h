@@ -3,8 +3,11 @@
 // reads a clock or owns a timer; the caller passes `now` (any monotonic nanoseconds, e.g. the bench
 // loop's time or lockstep virtual time).
 //   - HeartbeatConsumer: the master watching one node, as object 1016h configures it. Monitoring
-//     starts with the first heartbeat received; a heartbeat event (timeout) is reported once when no
-//     heartbeat arrived within the consumer time, and the node counts as resumed with its next one.
+//     starts with the first heartbeat received, or earlier with watch_from(): from the moment the
+//     producer was configured, so that a heartbeat that never comes is a timeout too (CiA 301 only
+//     starts at the first heartbeat, which leaves a node silent from the start unwatched). A
+//     heartbeat event (timeout) is reported once when no heartbeat arrived within the consumer time,
+//     and the node counts as resumed with its next one.
 //   - HeartbeatProducer: a node's heartbeat every producer time (object 1017h).
 // Neither allocates.
 
@@ -48,6 +51,10 @@ class HeartbeatConsumer {
   // The timeout event, once, as soon as `now` is later than the last heartbeat plus the consumer
   // time (a heartbeat exactly at the deadline is in time, whichever of feed/check comes first).
   std::optional<HeartbeatEvent> check(std::chrono::nanoseconds now);
+  // Starts monitoring now as if a heartbeat had arrived at `now`: the next one is due within the
+  // consumer time (call it when the producer has been configured, e.g. 1017h written). A boot-up
+  // pauses monitoring again until the next heartbeat or the next watch_from.
+  void watch_from(std::chrono::nanoseconds now);
 
   NodeId producer() const { return producer_; }
   std::chrono::nanoseconds consumer_time() const { return consumer_time_; }

@@ -282,7 +282,10 @@ void EmulatedDrive::install_hooks() {
     const auto node = canopen::NodeId::from(producer);
     if (entry != 0 && !node) return fail(AbortCode::value_range_exceeded);
     if (node && time.count() > 0) {
+      // Watched from now, not from the first heartbeat heard: a drive configured to watch a master it
+      // never hears faults (8130h) too, so no phase of a run goes unwatched.
       consumer_.emplace(*node, time);
+      consumer_->watch_from(now_);
     } else {
       consumer_.reset();
     }

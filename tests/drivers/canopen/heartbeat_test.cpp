@@ -26,6 +26,26 @@ TEST_F(HeartbeatConsumerTest, NothingIsWatchedBeforeTheFirstHeartbeat) {
   EXPECT_FALSE(consumer.deadline().has_value());
 }
 
+TEST_F(HeartbeatConsumerTest, WatchFromTimesOutAProducerWhoseFirstHeartbeatNeverComes) {
+  consumer.watch_from(40ms);  // the producer time was configured at 40 ms: a heartbeat is due by 190 ms
+  EXPECT_TRUE(consumer.monitoring());
+  EXPECT_EQ(consumer.deadline(), 190ms);
+  EXPECT_FALSE(consumer.check(190ms).has_value());
+  const auto timeout = consumer.check(190ms + 1ns);
+  ASSERT_TRUE(timeout.has_value());
+  EXPECT_EQ(timeout->kind, Kind::timeout);
+  EXPECT_EQ(timeout->state, std::nullopt) << "no state was ever reported";
+}
+
+TEST_F(HeartbeatConsumerTest, WatchFromThenAHeartbeatInTimeIsTheFirstHeartbeat) {
+  consumer.watch_from(40ms);
+  const auto event = consumer.feed(encode_heartbeat(3, NmtState::pre_operational), 100ms);
+  ASSERT_TRUE(event.has_value());
+  EXPECT_EQ(event->kind, Kind::state_changed);
+  EXPECT_EQ(consumer.deadline(), 250ms);
+  EXPECT_FALSE(consumer.check(250ms).has_value());
+}
+
 TEST_F(HeartbeatConsumerTest, FirstHeartbeatStartsMonitoringAndReportsTheState) {
   const auto event = consumer.feed(encode_heartbeat(3, NmtState::pre_operational), 100ms);
   ASSERT_TRUE(event.has_value());

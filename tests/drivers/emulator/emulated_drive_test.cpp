@@ -108,6 +108,21 @@ TEST(EmulatedDriveNmt, LostMasterHeartbeatIsEmcy8130AndFault) {
   EXPECT_EQ(d.drive.error_register(), 0u);
 }
 
+// Watched from the moment 1016h is written: a master heartbeat that never comes is a loss too (before
+// this, monitoring started only with the first heartbeat heard, so a drive deaf from the start never
+// faulted: `--fault knee:heartbeat-loss@0.012` ran to exit 0).
+TEST(EmulatedDriveNmt, AMasterHeartbeatThatNeverComesIsEmcy8130Too) {
+  SingleDrive d(kNode);
+  ASSERT_TRUE(d.wire.write<std::uint32_t>(kNode, {od::kConsumerHeartbeatTime, 1}, od::consumer_heartbeat_entry(0x7F, 50)).ok);
+  d.wire.take();
+  d.wire.advance(40ms);
+  EXPECT_TRUE(d.wire.emcys(kNode).empty()) << "within the consumer time";
+  d.wire.advance(20ms);
+  const auto emcys = d.wire.emcys(kNode);
+  ASSERT_EQ(emcys.size(), 1u);
+  EXPECT_EQ(emcys[0].error_code, 0x8130);
+}
+
 TEST(EmulatedDrivePdo, DefaultConfigurationByTheCia301Procedure) {
   SingleDrive d(kNode);
   d.wire.configure_default_pdos(kNode);

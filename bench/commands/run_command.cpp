@@ -451,6 +451,19 @@ int run_daemon(const RunOptions& options) {
   summary.frames_received = master.stats().frames_received;
   for (const auto& drive : drives) summary.tpdos_missed += master.status(drive->node()).tpdo_missed;
   summary.realtime_warnings = realtime.warnings();
+  // A fault's time counts from the first SYNC and is applied at a SYNC (fault_spec.h): one later than the
+  // run's last SYNC never happened. Said, not refused at start: how long the run lasts before its gait
+  // (connect, configure, the ramp from wherever the leg stands) is known only once it has run.
+  const double last_sync_s =
+      master.syncs_sent() > 0 ? static_cast<double>(master.syncs_sent() - 1) * loop.period_s() : 0.0;
+  for (const emulator::FaultSpec& fault : faults) {
+    if (!fault.at_s || *fault.at_s <= last_sync_s + 1e-9) continue;
+    char text[200];
+    std::snprintf(text, sizeof text, "--fault %s was never applied: the run's last SYNC came %.3f s after its first",
+                  fault.text.c_str(), last_sync_s);
+    spdlog::warn("{}", text);
+    summary.fault_notes.emplace_back(text);
+  }
   {
     const std::lock_guard lock(notable_mutex);
     summary.notable_events = notable;

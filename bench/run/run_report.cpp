@@ -96,6 +96,7 @@ std::string summary_text(const RunSummary& s) {
   text += "  bus: " + std::to_string(s.frames_sent) + " frames sent, " + std::to_string(s.frames_received) +
           " received, " + std::to_string(s.tpdos_missed) + " TPDOs missed\n";
   for (const std::string& w : s.realtime_warnings) text += "  warning: " + w + "\n";
+  for (const std::string& n : s.fault_notes) text += "  note: " + n + "\n";
   if (!s.notable_events.empty()) {
     text += "\nEvents\n";
     for (const std::string& e : s.notable_events) text += "  " + e + "\n";
@@ -138,6 +139,7 @@ std::string report_markdown(const RunSummary& s) {
         std::to_string(s.recording_lost) + " lost; bus " + std::to_string(s.frames_sent) + " frames sent, " +
         std::to_string(s.frames_received) + " received, " + std::to_string(s.tpdos_missed) + " TPDOs missed.\n";
   for (const std::string& w : s.realtime_warnings) md += "\n> warning: " + w + "\n";
+  for (const std::string& n : s.fault_notes) md += "\n> note: " + n + "\n";
   if (!s.notable_events.empty()) {
     md += "\n## Events\n\n```\n";
     for (const std::string& e : s.notable_events) md += e + "\n";
@@ -193,6 +195,7 @@ void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
       {"bench_config", bench_json(s.bench_config)},
       {"bus_traffic", {{"frames_sent", s.frames_sent}, {"frames_received", s.frames_received}, {"tpdos_missed", s.tpdos_missed}}},
       {"realtime_warnings", s.realtime_warnings},
+      {"fault_notes", s.fault_notes},
       {"events", s.notable_events},
   };
   write_file(dir / "summary.json", report.dump(2) + "\n");

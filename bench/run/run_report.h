@@ -53,6 +53,7 @@ struct RunSummary {
   std::uint64_t frames_received = 0;
   std::uint64_t tpdos_missed = 0;
   std::vector<std::string> realtime_warnings;
+  std::vector<std::string> fault_notes;     // --fault specs the run never reached (their time after its end)
   std::vector<std::string> notable_events;  // faults and warnings, in order
   config::BenchConfig bench_config;
   std::vector<RunFigure> figures;            // drawn into the folder (empty: no gnuplot)

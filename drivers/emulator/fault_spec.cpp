@@ -65,8 +65,8 @@ FaultSpec parse_fault_spec(std::string_view text) {
     double seconds = 0.0;
     const auto [end, error] = std::from_chars(time.data(), time.data() + time.size(), seconds);
     if (time.empty() || error != std::errc() || end != time.data() + time.size() || !std::isfinite(seconds) ||
-        seconds < 0.0) {
-      bad(text, "time '" + time + "' after '@' is not a number of seconds >= 0");
+        seconds < 0.0 || seconds > kMaxFaultTime_s) {
+      bad(text, "time '" + time + "' after '@' is not a number of seconds 0.." + std::to_string(static_cast<long>(kMaxFaultTime_s)));
     }
     spec.at_s = seconds;
   }

@@ -14,8 +14,8 @@
 //                                      the winding then cools, so a fault reset succeeds a moment later
 //                    silent            the node leaves the bus: sends nothing, hears nothing, from then on
 //                    bus-off[=MS]      the node is bus-off for MS ms (default 100), then EMCY 81FDh and Fault
-//     TIME_s         emulator time in seconds since the first SYNC (virtual time in lockstep); without it the
-//                    fault applies at once (at start: before the boot-up message)
+//     TIME_s         emulator time in seconds since the first SYNC (virtual time in lockstep), 0..kMaxFaultTime_s;
+//                    without it the fault applies at once (at start: before the boot-up message)
 //
 // e.g. `knee:following-error@1.5`, `2:silent`, `ankle_ie:over-temperature@0.2`, `3:bus-off=250@0.5`.
 // A bad spec is FaultSpecError naming the spec and what is wrong with it.
@@ -33,6 +33,8 @@ enum class FaultKind { following_error, heartbeat_loss, rpdo_timeout, over_curre
 std::string_view to_string(FaultKind kind);
 
 inline constexpr std::chrono::milliseconds kDefaultBusOff{100};
+// The latest fault time accepted: a day. A run lasts minutes; beyond it the number is surely a typo.
+inline constexpr double kMaxFaultTime_s = 86'400.0;
 
 struct FaultSpec {
   std::string text;                 // as given

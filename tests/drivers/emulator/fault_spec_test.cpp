@@ -56,11 +56,19 @@ TEST(FaultSpec, ErrorsNameTheSpecAndTheProblem) {
   EXPECT_EQ(error_of("knee:explode"),
             "fault spec 'knee:explode': unknown kind 'explode' (known: following-error, heartbeat-loss, "
             "rpdo-timeout, over-current, over-temperature, silent, bus-off[=ms])");
-  EXPECT_EQ(error_of("knee:silent@"), "fault spec 'knee:silent@': time '' after '@' is not a number of seconds >= 0");
+  EXPECT_EQ(error_of("knee:silent@"), "fault spec 'knee:silent@': time '' after '@' is not a number of seconds 0..86400");
   EXPECT_EQ(error_of("knee:silent@-1"),
-            "fault spec 'knee:silent@-1': time '-1' after '@' is not a number of seconds >= 0");
+            "fault spec 'knee:silent@-1': time '-1' after '@' is not a number of seconds 0..86400");
   EXPECT_EQ(error_of("knee:silent@1s"),
-            "fault spec 'knee:silent@1s': time '1s' after '@' is not a number of seconds >= 0");
+            "fault spec 'knee:silent@1s': time '1s' after '@' is not a number of seconds 0..86400");
+  // Bounded: not infinite, not a time no run reaches (a day at most).
+  EXPECT_EQ(error_of("knee:silent@inf"),
+            "fault spec 'knee:silent@inf': time 'inf' after '@' is not a number of seconds 0..86400");
+  EXPECT_EQ(error_of("knee:silent@1e300"),
+            "fault spec 'knee:silent@1e300': time '1e300' after '@' is not a number of seconds 0..86400");
+  EXPECT_EQ(error_of("knee:silent@86400.5"),
+            "fault spec 'knee:silent@86400.5': time '86400.5' after '@' is not a number of seconds 0..86400");
+  EXPECT_EQ(parse_fault_spec("knee:silent@86400").at_s, 86400.0);
   EXPECT_EQ(error_of("knee:silent=5"), "fault spec 'knee:silent=5': only bus-off takes a value ('=ms'), not silent");
   EXPECT_EQ(error_of("knee:bus-off=0"),
             "fault spec 'knee:bus-off=0': bus-off duration '0' is not a whole number of milliseconds 1..3600000");

@@ -26,6 +26,11 @@ using canopen::NmtState;
 namespace {
 
 constexpr std::size_t kResultsKept = 256;
+
+// EventKind::tpdo_length's code: the PDO number, the frame's length << 8, the mapped length << 16.
+std::uint32_t tpdo_length_code(unsigned number, std::size_t length, std::size_t mapped) {
+  return number | static_cast<std::uint32_t>(length) << 8 | static_cast<std::uint32_t>(mapped) << 16;
+}
 constexpr unsigned kTpdo1 = 1;
 constexpr unsigned kTpdo2 = 2;
 
@@ -144,6 +149,17 @@ struct CanopenMaster::Node {
   bool tpdo1_since_start = false;  // RPDO1 waits for it: the first set-point is built from it
   bool reported_missing_tpdo = false;
   std::optional<std::uint64_t> tpdo2_phase{};  // SYNC count mod N of its TPDO2
+  // NMT as the master commanded it, to tell the node's own transitions (or a spoofer's) from ours.
+  std::optional<NmtState> commanded_nmt{};
+  bool nmt_confirmed = false;     // a heartbeat has shown commanded_nmt since the command
+  bool boot_up_expected = false;  // a reset was sent: the next boot-up is its answer
+  // Duplicate node-id detection (see the header): the last heartbeat, and TPDO1s per SYNC period.
+  bool heartbeat_period_known = false;  // 1017h written: the node's producer time is ours
+  std::optional<std::chrono::nanoseconds> last_heartbeat_at{};
+  std::optional<NmtState> last_heartbeat_state{};
+  unsigned tpdo1_this_period = 0;
+  bool tpdo1_may_repeat = false;  // the last period's TPDO1 was late: two may come in this one
+  bool reported_duplicate = false;
 };
 
 CanopenMaster::CanopenMaster(can::Bus& bus, BusClock& clock, MasterConfig config)
@@ -245,10 +261,19 @@ bool CanopenMaster::send(const CanFrame& frame) {
 // ---- the loop --------------------------------------------------------------------------------
 
 void CanopenMaster::service() {
+  // Every frame read now arrived after the previous service() began (which read the bus empty, unless
+  // it stopped at its frame budget: then the window stays open further back).
+  const auto now = clock_.now();
+  if (!last_service_hit_budget_) service_window_start_ = last_service_start_.value_or(now);
+  last_service_start_ = now;
+  last_service_hit_budget_ = true;
   for (std::size_t i = 0; i < config_.max_frames_per_service; ++i) {
     CanFrame frame;
     const can::ReceiveResult received = bus_.receive(frame, 0ns);
-    if (!received.ok()) break;
+    if (!received.ok()) {
+      last_service_hit_budget_ = false;
+      break;
+    }
     ++stats_.frames_received;
     handle(frame);
   }
@@ -272,6 +297,7 @@ void CanopenMaster::handle(const CanFrame& frame) {
   const canopen::CobIdInfo info = canopen::classify(frame);
   const auto node_id = NodeId::from(info.node);
   Node* node = node_id ? find(*node_id) : nullptr;
+  if (handle_foreign(frame, info, node)) return;
   if (node == nullptr) {
     ++stats_.ignored_frames;
     return;
@@ -286,26 +312,106 @@ void CanopenMaster::handle(const CanFrame& frame) {
   }
 }
 
+// Neither backend hands a sender its own frames back (the virtual hub never does; a SocketCAN socket
+// only with CAN_RAW_RECV_OWN_MSGS, which legbench does not set): a frame that only a master sends,
+// received here, was sent by someone else.
+bool CanopenMaster::handle_foreign(const CanFrame& frame, const canopen::CobIdInfo& info, Node* node) {
+  const auto id = static_cast<unsigned>(frame.id());
+  switch (info.function) {
+    case CobFunction::nmt: {
+      const auto request = canopen::decode_nmt(frame);
+      const std::string_view command =
+          request ? canopen::to_string(request->command) : std::string_view("an undecodable command");
+      const std::uint8_t target = request && request->node ? request->node->value() : 0;
+      const std::uint32_t code = frame.length() >= canopen::kNmtLength
+                                     ? id | std::uint32_t{frame.payload()[0]} << 16 | std::uint32_t{frame.payload()[1]} << 24
+                                     : id;
+      char to[24];
+      if (target == 0) {
+        std::snprintf(to, sizeof to, "all nodes");
+      } else {
+        std::snprintf(to, sizeof to, "node %u", unsigned{target});
+      }
+      report(EventKind::foreign_master, target, code, "NMT command (%.*s, %s) that this master did not send: another master on the bus",
+             static_cast<int>(command.size()), command.data(), to);
+      return true;
+    }
+    case CobFunction::sync:
+      report(EventKind::foreign_master, 0, id, "SYNC (0x%03X) that this master did not send: another master on the bus", id);
+      return true;
+    case CobFunction::rpdo1:
+    case CobFunction::rpdo2:
+    case CobFunction::rpdo3:
+    case CobFunction::rpdo4:
+      if (node == nullptr) return false;  // another node's business (the hip robot's clock is ours, and not echoed)
+      report(EventKind::foreign_master, info.node, id,
+             "RPDO 0x%03X to node %u that this master did not send: another master on the bus", id, unsigned{info.node});
+      return true;
+    case CobFunction::sdo_rx: {
+      if (node == nullptr) return false;
+      // The command specifier and the multiplexer of an initiate request (CiA 301 7.2.4.3), for the text.
+      const auto bytes = frame.payload();
+      const unsigned ccs = bytes.empty() ? 0 : bytes[0] >> 5;
+      const char* what = ccs == 1 ? "write" : ccs == 2 ? "read" : ccs == 4 ? "abort" : "segment";
+      const unsigned index = bytes.size() >= 3 ? unsigned{bytes[1]} | unsigned{bytes[2]} << 8 : 0;
+      const unsigned sub = bytes.size() >= 4 ? bytes[3] : 0;
+      report(EventKind::foreign_sdo_request, info.node, id,
+             "SDO request 0x%03X (%s 0x%04X:%02X) to node %u that this master did not send: another SDO client on the bus",
+             id, what, index, sub, unsigned{info.node});
+      return true;
+    }
+    case CobFunction::nmt_error_control:
+      if (info.node != config_.master_node.value()) return false;
+      report(EventKind::duplicate_node, info.node, id,
+             "heartbeat 0x%03X with this master's own node-id %u: duplicate node id %u on the bus", id,
+             unsigned{info.node}, unsigned{info.node});
+      return true;
+    case CobFunction::emcy: {
+      if (node != nullptr) return false;
+      const auto emcy = canopen::decode_emcy(frame);
+      if (!emcy) return false;
+      const std::string_view name = canopen::emcy_code_name(emcy->error_code);
+      report(EventKind::unknown_node_emcy, info.node, emcy->error_code,
+             "EMCY 0x%04X %.*s from node %u, which this master does not run", static_cast<unsigned>(emcy->error_code),
+             static_cast<int>(name.size()), name.data(), unsigned{info.node});
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
 void CanopenMaster::handle_heartbeat(Node& node, const CanFrame& frame) {
   const std::uint8_t id = node.config.node.value();
-  if (!canopen::decode_heartbeat(frame)) {
+  const auto beat = canopen::decode_heartbeat(frame);
+  if (!beat) {
     ++stats_.malformed_frames;
     report(EventKind::malformed_frame, id, frame.id(), "heartbeat frame that does not decode (length %zu)",
            frame.length());
     return;
   }
-  const auto event = node.heartbeat.feed(frame, clock_.now());
+  const auto now = clock_.now();
+  if (beat->is_boot_up()) {
+    node.last_heartbeat_at.reset();
+    node.last_heartbeat_state.reset();
+  } else {
+    check_duplicate_heartbeat(node, beat->state, now);
+  }
+  const auto event = node.heartbeat.feed(frame, now);
   if (!event) return;
   const auto state_name = [](std::optional<NmtState> state) {
     return state ? canopen::to_string(*state) : std::string_view("unknown");
   };
   switch (event->kind) {
     case HeartbeatEvent::Kind::boot_up: {
+      const bool expected = node.boot_up_expected;
+      node.boot_up_expected = false;
       // A boot-up in the middle of the configuration (a second one after power-on and our reset, or
       // a node that reset itself) undoes what was written: abandon that batch and configure again.
       if (node.status.setup == NodeSetup::configuring) {
         node.failed_batch = node.config_batch;
         node.status.setup = NodeSetup::booted;
+        node.heartbeat_period_known = false;  // back at the node's default until 1017h is written again
         report(EventKind::boot_up, id, 0, "boot-up during configuration: configuring it again");
         (void)configure_node(node.config.node);
         node.status.nmt_state = canopen::after_boot_up();
@@ -314,7 +420,20 @@ void CanopenMaster::handle_heartbeat(Node& node, const CanFrame& frame) {
         node.tpdo2_phase.reset();
         break;
       }
+      if (!expected && node.status.setup == NodeSetup::configured) {
+        // Not the answer to a reset of ours: the node restarted on its own, or another node sent a
+        // boot-up with its id. The PDOs stay as they are, so that a safe stop still reaches the drive
+        // if the node is in fact running.
+        node.status.setup = NodeSetup::booted;
+        node.status.nmt_state = canopen::after_boot_up();
+        node.nmt_confirmed = false;
+        report(EventKind::unexpected_boot_up, id, 0,
+               "boot-up that this master did not cause (no reset sent): the node restarted, or another node "
+               "uses id %u", unsigned{id});
+        break;
+      }
       const bool was_set_up = node.status.setup == NodeSetup::configured;
+      node.heartbeat_period_known = false;
       node.status.setup = NodeSetup::booted;
       node.status.nmt_state = canopen::after_boot_up();
       node.status.pdos_expected = false;
@@ -327,24 +446,59 @@ void CanopenMaster::handle_heartbeat(Node& node, const CanFrame& frame) {
     }
     case HeartbeatEvent::Kind::state_changed: {
       node.status.nmt_state = event->state;
-      if (event->state != NmtState::operational) {
-        node.status.pdos_expected = false;
-        node.tpdo1_owed = node.tpdo2_owed = false;
-      }
       const std::string_view to = state_name(event->state);
       const std::string_view from = state_name(event->previous_state);
       report(EventKind::nmt_state, id, event->state ? static_cast<std::uint32_t>(*event->state) : 0, "NMT %.*s -> %.*s",
              static_cast<int>(from.size()), from.data(), static_cast<int>(to.size()), to.data());
+      judge_nmt_state(node, event->state);
       break;
     }
     case HeartbeatEvent::Kind::resumed:
       node.status.heartbeat_lost = false;
       node.status.nmt_state = event->state;
       report(EventKind::heartbeat_resumed, id, 0, "heartbeat resumed");
+      judge_nmt_state(node, event->state);
       break;
     case HeartbeatEvent::Kind::timeout:
       break;  // reported by check()
   }
+}
+
+// Only the master changes a node's NMT state here: once a heartbeat has confirmed the state it
+// commanded, a heartbeat with any other state is the node's own doing or someone else's (another
+// master, a spoofer). The PDOs are left as they are (see the boot-up above).
+void CanopenMaster::judge_nmt_state(Node& node, std::optional<NmtState> state) {
+  if (!node.commanded_nmt || !state) return;
+  if (*state == *node.commanded_nmt) {
+    node.nmt_confirmed = true;
+    return;
+  }
+  if (!node.nmt_confirmed) return;  // a heartbeat sent before the node took our command
+  const std::string_view now_in = canopen::to_string(*state);
+  const std::string_view commanded = canopen::to_string(*node.commanded_nmt);
+  report(EventKind::unexpected_nmt_state, node.config.node.value(), static_cast<std::uint32_t>(*state),
+         "heartbeat reports NMT %.*s, but this master put the node in %.*s", static_cast<int>(now_in.size()),
+         now_in.data(), static_cast<int>(commanded.size()), commanded.data());
+}
+
+// Two heartbeats of one node in the same state less than half its producer time apart cannot both be
+// its own: another node uses its id. A heartbeat read in this service() arrived after the previous
+// service() began, so `now - that start` bounds the gap from above and a late service() cannot make
+// two heartbeats look close.
+void CanopenMaster::check_duplicate_heartbeat(Node& node, NmtState state, std::chrono::nanoseconds now) {
+  const std::chrono::nanoseconds period = node.config.heartbeat_period;
+  if (node.heartbeat_period_known && period > 0ns && node.last_heartbeat_at && node.last_heartbeat_state == state &&
+      (now - *node.last_heartbeat_at) * 2 <= period && !node.reported_duplicate) {
+    node.reported_duplicate = true;
+    const std::string_view name = canopen::to_string(state);
+    report(EventKind::duplicate_node, node.config.node.value(), canopen::kCobIdNmtErrorControlBase + node.config.node.value(),
+           "two heartbeats (%.*s) within %.1f ms, producer time %lld ms: duplicate node id %u on the bus",
+           static_cast<int>(name.size()), name.data(),
+           static_cast<double>((now - *node.last_heartbeat_at).count()) * 1e-6,
+           static_cast<long long>(period.count()), unsigned{node.config.node.value()});
+  }
+  node.last_heartbeat_at = service_window_start_;
+  node.last_heartbeat_state = state;
 }
 
 void CanopenMaster::handle_emcy(Node& node, const CanFrame& frame) {
@@ -369,7 +523,12 @@ void CanopenMaster::handle_sdo(Node& node, const CanFrame& frame) {
   const auto now = clock_.now();
   canopen::SdoClientEvent event = node.sdo.on_frame(frame, now);  // not const: the bytes go back to the client
   if (std::holds_alternative<canopen::SdoIgnored>(event)) {
-    ++stats_.ignored_frames;  // no transfer running: a late answer to one that timed out
+    // No transfer running: a late answer to one that timed out, or the answer to another client's
+    // request (foreign_sdo_request names that one).
+    ++stats_.ignored_frames;
+    report(EventKind::unexpected_sdo_response, node.config.node.value(), frame.id(),
+           "SDO response 0x%03X that no transfer of this master asked for (late, or another client's)",
+           static_cast<unsigned>(frame.id()));
     return;
   }
   node.sdo_response_owed = false;
@@ -427,10 +586,31 @@ void CanopenMaster::handle_tpdo(Node& node, unsigned number, const CanFrame& fra
   const auto values = mapping.unpack(frame);
   if (!values) {
     ++stats_.malformed_frames;
-    report(EventKind::pdo_error, id, number, "TPDO%u does not unpack: %s (length %zu)", number,
-           values.error().kind == canopen::PdoErrorKind::payload_too_short ? "shorter than mapped" : "not a data frame",
-           frame.length());
+    if (values.error().kind == canopen::PdoErrorKind::payload_too_short) {
+      report(EventKind::tpdo_length, id, tpdo_length_code(number, frame.length(), mapping.byte_length()), "TPDO%u of %zu bytes, %zu mapped: not the mapping this master configured",
+             number, frame.length(), mapping.byte_length());
+    } else {
+      report(EventKind::pdo_error, id, number, "TPDO%u does not unpack: not a data frame (length %zu)", number,
+             frame.length());
+    }
     return;
+  }
+  if (values->length_exceeded()) {
+    // CiA 301 lets a receiver use the mapped bytes of a longer PDO; a drive we configured never sends
+    // one, so the sender is not that drive (or its mapping changed): the values are not taken.
+    ++stats_.malformed_frames;
+    report(EventKind::tpdo_length, id, tpdo_length_code(number, frame.length(), mapping.byte_length()), "TPDO%u of %zu bytes, %zu mapped: not the mapping this master configured",
+           number, frame.length(), mapping.byte_length());
+    return;
+  }
+  if (number == kTpdo1 && node.status.pdos_expected) {
+    // One TPDO1 per SYNC: a second in one period, when the last one came in time, is another node's.
+    if (++node.tpdo1_this_period > 1 && !node.tpdo1_may_repeat && !node.reported_duplicate) {
+      node.reported_duplicate = true;
+      report(EventKind::duplicate_node, id, frame.id(),
+             "two TPDO1 (0x%03X) after one SYNC: duplicate node id %u on the bus", static_cast<unsigned>(frame.id()),
+             unsigned{id});
+    }
   }
   auto& store = number == kTpdo1 ? node.tpdo1 : node.tpdo2;
   std::copy(values->span().begin(), values->span().end(), store.begin());
@@ -569,6 +749,8 @@ void CanopenMaster::send_sync() {
   ++stats_.syncs;
   clock_.on_sync(config_.sync_period);
   for (auto& node : nodes_) {
+    node->tpdo1_may_repeat = node->tpdo1_this_period == 0 || node->status.missing || node->reported_missing_tpdo;
+    node->tpdo1_this_period = 0;
     if (!node->status.pdos_expected) continue;
     node->tpdo1_owed = !node->config.pdos.tpdo1.empty();
     node->tpdo2_owed = !node->config.pdos.tpdo2.empty() && node->tpdo2_phase &&
@@ -620,11 +802,33 @@ bool CanopenMaster::lockstep_cycle() {
 
 namespace {
 bool stops_pdos(NmtCommand command) { return command != NmtCommand::start_remote_node; }
+
+// The state a node reports once it has taken `command` (a reset: after its boot-up).
+NmtState state_after(NmtCommand command) {
+  switch (command) {
+    case NmtCommand::start_remote_node: return NmtState::operational;
+    case NmtCommand::stop_remote_node: return NmtState::stopped;
+    case NmtCommand::enter_pre_operational:
+    case NmtCommand::reset_node:
+    case NmtCommand::reset_communication: return NmtState::pre_operational;
+  }
+  return NmtState::pre_operational;
+}
+bool is_reset(NmtCommand command) {
+  return command == NmtCommand::reset_node || command == NmtCommand::reset_communication;
+}
 }  // namespace
+
+void CanopenMaster::note_command(Node& node, NmtCommand command) {
+  node.commanded_nmt = state_after(command);
+  node.nmt_confirmed = false;
+  if (is_reset(command)) node.boot_up_expected = true;
+}
 
 void CanopenMaster::nmt(NmtCommand command, NodeId node) {
   Node& n = at(node);
   send(canopen::encode_nmt(command, node));
+  note_command(n, command);
   if (command == NmtCommand::start_remote_node) {
     n.status.pdos_expected = n.status.setup == NodeSetup::configured;
     n.tpdo2_phase.reset();  // the node counts SYNCs anew
@@ -638,6 +842,7 @@ void CanopenMaster::nmt(NmtCommand command, NodeId node) {
 void CanopenMaster::nmt_all(NmtCommand command) {
   send(canopen::encode_nmt_all(command));
   for (auto& n : nodes_) {
+    note_command(*n, command);
     if (command == NmtCommand::start_remote_node) {
       n->status.pdos_expected = n->status.setup == NodeSetup::configured;
       n->tpdo2_phase.reset();
@@ -752,7 +957,15 @@ canopen::Result<void, std::string> CanopenMaster::configure_node(NodeId node) {
     }
   }
   const auto heartbeat_ms = static_cast<std::uint16_t>(std::clamp<std::int64_t>(n.config.heartbeat_period.count(), 0, 0xFFFF));
-  sdo_write_value(node, {canopen::od::kProducerHeartbeatTime, 0}, heartbeat_ms, {}, batch);
+  // From the moment the node has its producer time, its heartbeat is due: a first heartbeat that never
+  // comes is a loss like any other (HeartbeatConsumer::watch_from).
+  sdo_write_value(node, {canopen::od::kProducerHeartbeatTime, 0}, heartbeat_ms, [this, &n](const SdoResult& result) {
+    if (!result.ok) return;
+    n.heartbeat.watch_from(clock_.now());
+    n.heartbeat_period_known = true;
+    n.last_heartbeat_at.reset();
+    n.last_heartbeat_state.reset();
+  }, batch);
   if (n.config.master_heartbeat_consumer_time.count() > 0) {
     const auto consumer_ms =
         static_cast<std::uint16_t>(std::clamp<std::int64_t>(n.config.master_heartbeat_consumer_time.count(), 1, 0xFFFF));

@@ -30,6 +30,18 @@
 // The bus load of the whole configuration is checked first (canopen::calculate_bus_load); over the
 // budget, configure_node refuses with the calculator's explain() text.
 //
+// Foreign traffic. Neither bus hands a sender its own frames back, so a frame only a master sends
+// (NMT 000h, SYNC 080h, an RPDO or SDO request to one of our nodes, a heartbeat with the master's own
+// node-id) was sent by someone else; each is an event (foreign_master, foreign_sdo_request,
+// duplicate_node). A node's traffic is checked against what the master did: a boot-up it did not
+// cause by a reset, once the node is configured (unexpected_boot_up); a heartbeat state other than
+// the one it commanded, once a heartbeat has confirmed that one (unexpected_nmt_state); a duplicate
+// node-id (duplicate_node): two heartbeats in one state within half the producer time (1017h as
+// written; the gap's upper bound, so a late service() never makes one), or two TPDO1 after one SYNC
+// when the one before came in time; a TPDO of another length than mapped (tpdo_length, values not
+// taken). EMCYs of unknown nodes and SDO responses nobody asked for are events too. None of these
+// changes what the master sends: the supervisor decides, and its safe stop still needs the RPDOs.
+//
 // PDO tracking: TPDO1 is owed on every SYNC. TPDO2 (every Nth SYNC) is owed once its phase is known:
 // the master cannot know which SYNC a node counts from, so it learns it from the first TPDO2 that
 // arrives (it belongs to the SYNC of the node's last TPDO1) and then expects one every N SYNCs.
@@ -261,7 +273,11 @@ class CanopenMaster {
   Node& at(NodeId node);
   const Node& at(NodeId node) const;
   void handle(const can::CanFrame& frame);
+  bool handle_foreign(const can::CanFrame& frame, const canopen::CobIdInfo& info, Node* node);
   void handle_heartbeat(Node& node, const can::CanFrame& frame);
+  void judge_nmt_state(Node& node, std::optional<canopen::NmtState> state);
+  void check_duplicate_heartbeat(Node& node, canopen::NmtState state, std::chrono::nanoseconds now);
+  void note_command(Node& node, canopen::NmtCommand command);
   void handle_emcy(Node& node, const can::CanFrame& frame);
   void handle_sdo(Node& node, const can::CanFrame& frame);
   void handle_tpdo(Node& node, unsigned number, const can::CanFrame& frame);
@@ -287,6 +303,10 @@ class CanopenMaster {
   MasterStats stats_;
   can::ErrorState bus_state_ = can::ErrorState::error_active;
   std::uint64_t syncs_ = 0;
+  // The span of time the frames of the current service() arrived in (check_duplicate_heartbeat).
+  std::chrono::nanoseconds service_window_start_{0};
+  std::optional<std::chrono::nanoseconds> last_service_start_{};
+  bool last_service_hit_budget_ = false;
   std::uint32_t last_ticket_ = 0;
   std::uint32_t last_batch_ = 0;
   std::vector<SdoResult> results_;  // ring of the last kResultsKept

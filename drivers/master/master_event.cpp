@@ -31,6 +31,15 @@ std::string_view to_string(EventKind kind) {
     case EventKind::bus_error_state: return "bus-error-state";
     case EventKind::send_failed: return "send-failed";
     case EventKind::bus_load: return "bus-load";
+    case EventKind::foreign_master: return "foreign-master";
+    case EventKind::foreign_sdo_request: return "foreign-sdo-request";
+    case EventKind::unexpected_sdo_response: return "unexpected-sdo-response";
+    case EventKind::unknown_node_emcy: return "unknown-node-emcy";
+    case EventKind::duplicate_node: return "duplicate-node";
+    case EventKind::unexpected_nmt_state: return "unexpected-nmt-state";
+    case EventKind::unexpected_boot_up: return "unexpected-boot-up";
+    case EventKind::tpdo_length: return "tpdo-length";
+    case EventKind::drive_left_enabled: return "drive-left-enabled";
   }
   return "unknown";
 }

@@ -41,6 +41,18 @@ enum class EventKind : std::uint8_t {
   bus_error_state,      // the bus's fault-confinement state changed; code = can::ErrorState
   send_failed,          // the bus refused a frame; code = can::SendStatus
   bus_load,             // the configuration does not fit the bus (explain() text cut to fit)
+  // Frames that say someone else is on the bus (canopen_master.h, "Foreign traffic"):
+  foreign_master,       // NMT, SYNC or an RPDO to one of our nodes that this master did not send; code = CAN id
+                        //   (NMT: | command byte << 16 | node byte << 24)
+  foreign_sdo_request,  // an SDO request to one of our nodes that this master did not send; code = CAN id
+  unexpected_sdo_response,  // an SDO response with no transfer of ours running; code = CAN id
+  unknown_node_emcy,    // an EMCY from a node this master does not run; code = EMCY error code
+  duplicate_node,       // two nodes answer with one node-id; code = the CAN id that showed it
+  unexpected_nmt_state, // a heartbeat reports a state the master did not command; code = the state byte
+  unexpected_boot_up,   // a boot-up the master did not cause (no reset sent to the node)
+  tpdo_length,          // a TPDO of another length than its mapping (values not taken); code = the PDO number
+                        //   | its length << 8 | the mapped length << 16 (bytes)
+  drive_left_enabled,   // a CiA 402 drive left Operation enabled without the master asking; code = cia402::State
 };
 
 std::string_view to_string(EventKind kind);

@@ -153,6 +153,9 @@ void Cia402Drive::configure() {
 void Cia402Drive::update() {
   namespace cw = cia402::controlword;
   const std::optional<State> previous_state = state_;
+  // The controlword sent with the last SYNC (this one's is made below): did it hold the drive enabled?
+  const bool held_enabled = target_ == cia402::TargetState::operation_enabled &&
+                            (controlword_ & cw::kCommandMask) == cw::kEnableOperation;
   if (has_actual_values()) {
     const auto tpdo1 = master_.tpdo1_values(node_);
     position_raw_ = static_cast<std::int32_t>(tpdo1[tpdo_position_]);
@@ -177,6 +180,12 @@ void Cia402Drive::update() {
                      static_cast<unsigned>(code), static_cast<int>(name.size()), name.data());
     }
     if (previous_state == State::fault && state_ != State::fault) fault_reset_requested_ = false;
+    if (previous_state == State::operation_enabled && held_enabled && state_ != State::fault_reaction_active &&
+        state_ != State::fault) {
+      master_.report(EventKind::drive_left_enabled, node_.value(), state_ ? static_cast<std::uint32_t>(*state_) : 0xFF,
+                     "CiA 402 drive left Operation enabled (now %.*s) without the master asking", static_cast<int>(to.size()),
+                     to.data());
+    }
   }
 
   step_homing();
@@ -188,7 +197,9 @@ void Cia402Drive::update() {
     previous_controlword_ = controlword_;
   }
   cia402::Controlword next = cw::kDisableVoltage;
-  if (state_) {
+  if (voltage_off_) {
+    next = cw::kDisableVoltage;
+  } else if (state_) {
     const bool fault = *state_ == State::fault;
     if (fault && !fault_reset_requested_) {
       next = cw::kDisableVoltage;  // hold in Fault, bit 7 low: ready for a reset edge when asked

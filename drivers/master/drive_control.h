@@ -23,7 +23,9 @@
 //                  6072h). The RPDO1 mapping must be the mode's (cyclic_pdos_for(mode) in the
 //                  master's NodeConfig); the constructor checks that the mode's target is mapped.
 // Drive faults (Fault reaction active / Fault) are reported as drive_fault events with the node's last
-// EMCY code; state changes as drive_state events. update() and the set-point calls allocate nothing.
+// EMCY code; state changes as drive_state events; a drive that leaves Operation enabled while the last
+// controlword sent held it there (not for a fault: that is drive_fault) as drive_left_enabled: someone
+// else told it to (another master), or it stopped on its own. update() and the set-point calls allocate nothing.
 // The drive must outlive the SDO transfers it queued (their callbacks point at it).
 
 #include <cstdint>
@@ -70,9 +72,20 @@ class Cia402Drive {
 
   void update();
 
-  void enable() { target_ = cia402::TargetState::operation_enabled; }
+  void enable() {
+    target_ = cia402::TargetState::operation_enabled;
+    voltage_off_ = false;
+  }
   void disable() { target_ = cia402::TargetState::switch_on_disabled; }
   void quick_stop() { target_ = cia402::TargetState::quick_stop; }
+  // Disable voltage (0x0000) from now on, whatever state the drive was last heard in: transition 7, 9,
+  // 10 or 12, the power stage opens at once. The safe stop's second step. disable() instead walks down
+  // from the state last reported, which for a drive that fell silent in Operation enabled would be
+  // Disable operation (0x0007) for ever, leaving a drive that still listens powered.
+  void disable_voltage() {
+    target_ = cia402::TargetState::switch_on_disabled;
+    voltage_off_ = true;
+  }
   void reset_fault() { fault_reset_requested_ = true; }
   cia402::TargetState target() const { return target_; }
   bool enabled() const { return state_ == cia402::State::operation_enabled; }
@@ -142,6 +155,7 @@ class Cia402Drive {
   cia402::Controlword previous_controlword_ = 0;  // sent with the last SYNC
   std::uint64_t update_sync_ = 0;
   bool fault_reset_requested_ = false;
+  bool voltage_off_ = false;  // disable_voltage(): 0x0000 whatever the state
   bool configured_ = false;
   bool configuration_failed_ = false;
   std::int32_t position_raw_ = 0;

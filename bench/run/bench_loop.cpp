@@ -11,6 +11,7 @@
 
 #include <poll.h>
 
+#include "drivers/cia402/objects.h"
 #include "drivers/hip/hip_time_pdo.h"
 #include "plant/warped_motion.h"
 
@@ -63,7 +64,16 @@ telemetry::Severity severity_of(master::EventKind kind, std::uint32_t code) {
     case EventKind::identity_mismatch:
     case EventKind::bus_load:
     case EventKind::homing_failed:
+    case EventKind::foreign_master:
+    case EventKind::duplicate_node:
+    case EventKind::unexpected_boot_up:
+    case EventKind::unexpected_nmt_state:
+    case EventKind::drive_left_enabled:
+    case EventKind::tpdo_length:
       return telemetry::Severity::fault;
+    case EventKind::foreign_sdo_request:
+    case EventKind::unexpected_sdo_response:
+    case EventKind::unknown_node_emcy:
     case EventKind::missing_tpdo:
     case EventKind::sdo_abort:
     case EventKind::mode_mismatch:
@@ -209,6 +219,7 @@ void BenchLoop::forward_master_events(CycleObservation& observation) {
         ++outcome_.statistics.faults;
       }
     }
+    note_foreign_traffic(event, joint, observation);
     char source[32];
     std::snprintf(source, sizeof source, "%s%s", joint >= 0 ? "drive." : "master", joint >= 0 ? kJointNames[joint] : "");
     char text[160];  // EventSample's text holds 159
@@ -220,6 +231,36 @@ void BenchLoop::forward_master_events(CycleObservation& observation) {
   for (int j = 0; j < kJointCount; ++j) {
     observation.drives[j].emcy_code = emcy_this_cycle_[j];
     observation.drives[j].fault = observation.drives[j].fault || drive_fault_event_[j];
+  }
+}
+
+// What the master found of other nodes' and other masters' traffic, for this cycle's supervision
+// (canopen_master.h, "Foreign traffic").
+void BenchLoop::note_foreign_traffic(const master::MasterEvent& event, int joint, CycleObservation& o) const {
+  using master::EventKind;
+  if (event.kind == EventKind::foreign_master && !o.foreign_master) {
+    o.foreign_master = ForeignMasterFrame{static_cast<std::uint16_t>(event.code & 0x7FF),
+                                          static_cast<std::uint8_t>(event.code >> 16), event.node};
+  }
+  if (event.kind == EventKind::duplicate_node && event.node == parts_.master.config().master_node.value()) {
+    o.duplicate_master_node = event.node;
+  }
+  if (joint < 0) return;
+  DriveObservation& d = o.drives[joint];
+  switch (event.kind) {
+    case EventKind::duplicate_node:
+      d.duplicate = true;
+      d.duplicate_cob_id = static_cast<std::uint16_t>(event.code);
+      break;
+    case EventKind::unexpected_boot_up: d.unexpected_boot_up = true; break;
+    case EventKind::unexpected_nmt_state: d.unexpected_nmt_state = static_cast<std::uint8_t>(event.code); break;
+    case EventKind::drive_left_enabled: d.left_enabled_for = static_cast<std::uint8_t>(event.code); break;
+    case EventKind::tpdo_length:
+      d.tpdo_length_pdo = static_cast<std::uint8_t>(event.code);
+      d.tpdo_length_bytes = static_cast<std::uint8_t>(event.code >> 8);
+      d.tpdo_mapped_bytes = static_cast<std::uint8_t>(event.code >> 16);
+      break;
+    default: break;
   }
 }
 
@@ -244,6 +285,7 @@ void BenchLoop::observe(CycleObservation& o) {
     const master::Cia402Drive& drive = *parts_.drives[j];
     const master::NodeStatus& status = parts_.master.status(drive.node());
     DriveObservation& d = o.drives[j];
+    d.node = drive.node().value();
     d.fault = drive.in_fault();
     d.heartbeat_lost = status.heartbeat_lost;
     d.last_error_code = status.last_emcy ? status.last_emcy->error_code : 0;
@@ -279,6 +321,18 @@ void BenchLoop::observe(CycleObservation& o) {
   plant::JointVector currents;
   for (int j = 0; j < kJointCount; ++j) currents[j] = parts_.drives[j]->current_A();
   outcome_.statistics.add_currents(currents);
+}
+
+// A drive that is not operational takes no RPDO, so the safe stop's Disable voltage would not reach it
+// (another master put it in pre-operational, say, and its heartbeat saying so may be 100 ms away): the
+// same controlword goes by SDO too, which a node in pre-operational takes. To every drive, once, with the
+// safe stop's second step (a missing one, whose PDOs stopped, most of all); the lockstep exchange does
+// not wait for a node that stopped answering, and the SDO client times the transfer out.
+void BenchLoop::disable_by_sdo_too() {
+  for (const master::Cia402Drive* drive : parts_.drives) {
+    (void)parts_.master.sdo_write_value(drive->node(), cia402::object::kControlword.address,
+                                        cia402::controlword::kDisableVoltage);
+  }
 }
 
 void BenchLoop::write_set_points(const plant::JointTrajectorySample& target, const plant::JointTrajectorySample& torque_at,
@@ -618,15 +672,18 @@ LoopOutcome BenchLoop::run() {
     if (safe_stop_.triggered()) {
       // Quick stop at once, disable the cycle after (safe_stop.h); the targets hold the measured pose.
       for (master::Cia402Drive* drive : parts_.drives) {
+        // Disable voltage, not the walk down: a drive last heard in Operation enabled that fell silent
+        // would otherwise be sent Disable operation (0x0007) and stay powered if it still listens.
         if (cycle_index_ == safe_stop_.trigger_cycle()) {
           drive->quick_stop();
         } else {
-          drive->disable();
+          drive->disable_voltage();
         }
         // The controlword of this cycle was made by update() before the supervisor spoke: make it
         // again, so that the quick stop goes out with this cycle's SYNC, not the next one's.
         drive->update();
       }
+      if (cycle_index_ == safe_stop_.trigger_cycle() + 1) disable_by_sdo_too();
       hold_measured();
       const bool all_off = std::all_of(parts_.drives.begin(), parts_.drives.end(), [](const master::Cia402Drive* d) {
         return !d->enabled() && d->state() != cia402::State::quick_stop_active;

@@ -143,9 +143,11 @@ class BenchLoop {
   bool step_phase();  // false: the run is over
   void observe(CycleObservation& observation);
   void forward_master_events(CycleObservation& observation);
+  void note_foreign_traffic(const master::MasterEvent& event, int joint, CycleObservation& observation) const;
   void write_set_points(const plant::JointTrajectorySample& target, const plant::JointTrajectorySample& torque_at,
                         const plant::HipState& hip, bool feedforward);
   void hold_measured();
+  void disable_by_sdo_too();
   void wait_for_boot_ups();
   void send_scenario_clock(const plant::WarpSample& warp);
   void record_cycle(const loop::CycleTiming& timing, double compute_us);

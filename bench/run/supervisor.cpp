@@ -5,7 +5,10 @@
 #include <numbers>
 
 #include "bench/config/scenario.h"
+#include "drivers/canopen/cob_id.h"
 #include "drivers/canopen/emcy.h"
+#include "drivers/canopen/nmt.h"
+#include "drivers/cia402/state_machine.h"
 #include "plant/number_text.h"
 
 namespace legbench::bench {
@@ -27,6 +30,12 @@ std::string_view to_string(StopReason reason) {
     case StopReason::soft_limit: return "soft_limit";
     case StopReason::bus_error_passive: return "bus_error_passive";
     case StopReason::loop_overruns: return "loop_overruns";
+    case StopReason::foreign_master: return "foreign_master";
+    case StopReason::duplicate_node: return "duplicate_node";
+    case StopReason::unexpected_boot_up: return "unexpected_boot_up";
+    case StopReason::unexpected_nmt_state: return "unexpected_nmt_state";
+    case StopReason::drive_left_enabled: return "drive_left_enabled";
+    case StopReason::tpdo_length: return "tpdo_length";
   }
   return "unknown";
 }
@@ -45,6 +54,20 @@ SupervisorLimits default_supervisor_limits(double hard_margin_rad) {
 Finding supervise(const SupervisorLimits& limits, const CycleObservation& o) noexcept {
   if (o.stop_requested) return {StopReason::operator_stop};
   if (o.bus == BusCondition::bus_off) return {StopReason::bus_off};
+  // Someone else on the bus comes before what the drives do: it may be why they do it.
+  if (o.foreign_master) {
+    int joint = -1;  // the drive it addressed, if it is one of ours
+    for (int j = 0; j < kJointCount; ++j) {
+      if (o.foreign_master->node != 0 && o.drives[j].node == o.foreign_master->node) joint = j;
+    }
+    return {StopReason::foreign_master, joint, o.foreign_master->cob_id,
+            static_cast<double>(o.foreign_master->nmt_command), 0.0, o.foreign_master->node};
+  }
+  if (o.duplicate_master_node != 0) return {.reason = StopReason::duplicate_node, .node = o.duplicate_master_node};
+  for (int j = 0; j < kJointCount; ++j) {
+    const DriveObservation& d = o.drives[j];
+    if (d.duplicate) return {.reason = StopReason::duplicate_node, .joint = j, .code = d.duplicate_cob_id, .node = d.node};
+  }
   for (int j = 0; j < kJointCount; ++j) {
     // A drive that faults sends its EMCY with the same answer (or earlier): the code is the cause.
     const DriveObservation& d = o.drives[j];
@@ -52,6 +75,20 @@ Finding supervise(const SupervisorLimits& limits, const CycleObservation& o) noe
   }
   for (int j = 0; j < kJointCount; ++j) {
     if (o.drives[j].emcy_code != 0) return {StopReason::drive_emcy, j, o.drives[j].emcy_code};
+  }
+  for (int j = 0; j < kJointCount; ++j) {
+    const DriveObservation& d = o.drives[j];
+    if (d.unexpected_boot_up) return {.reason = StopReason::unexpected_boot_up, .joint = j, .node = d.node};
+    if (d.unexpected_nmt_state) {
+      return {.reason = StopReason::unexpected_nmt_state, .joint = j, .code = *d.unexpected_nmt_state, .node = d.node};
+    }
+    if (d.left_enabled_for) {
+      return {.reason = StopReason::drive_left_enabled, .joint = j, .code = *d.left_enabled_for, .node = d.node};
+    }
+    if (d.tpdo_length_pdo != 0) {
+      return {StopReason::tpdo_length, j, d.tpdo_length_pdo, static_cast<double>(d.tpdo_length_bytes),
+              static_cast<double>(d.tpdo_mapped_bytes), d.node};
+    }
   }
   for (int j = 0; j < kJointCount; ++j) {
     if (o.drives[j].heartbeat_lost) return {StopReason::heartbeat_lost, j};
@@ -97,6 +134,27 @@ std::string emcy_text(std::uint16_t code) {
   std::snprintf(hex, sizeof hex, "%04Xh", code);
   return std::string(hex) + " " + std::string(canopen::emcy_code_name(code));
 }
+
+// "knee (node 1)", or "node 5" for a node that is no joint's.
+std::string node_text(const std::string& joint, std::uint8_t node) {
+  const std::string id = "node " + std::to_string(node);
+  return joint.empty() ? id : joint + " (" + id + ")";
+}
+
+std::string foreign_master_text(const Finding& f, const std::string& joint) {
+  const std::string tail = " that this daemon did not send";
+  if (f.code == canopen::kCobIdNmt) {
+    const auto command = static_cast<canopen::NmtCommand>(static_cast<std::uint8_t>(f.value));
+    const std::string name = canopen::is_known(command) ? std::string(canopen::to_string(command))
+                                                        : "command " + std::to_string(static_cast<int>(f.value));
+    const std::string to = f.node == 0 ? "all nodes" : "node " + std::to_string(f.node);
+    return "another master on the bus: an NMT command (" + name + ", " + to + ")" + tail;
+  }
+  char id[8];
+  std::snprintf(id, sizeof id, "%03Xh", static_cast<unsigned>(f.code));
+  if (f.code == canopen::kCobIdSync) return "another master on the bus: a SYNC (" + std::string(id) + ")" + tail;
+  return "another master on the bus: an RPDO (" + std::string(id) + ") to " + node_text(joint, f.node) + tail;
+}
 }  // namespace
 
 std::string describe(const Finding& f) {
@@ -121,6 +179,28 @@ std::string describe(const Finding& f) {
     case StopReason::bus_error_passive: return "the CAN controller is error-passive";
     case StopReason::loop_overruns:
       return number_text(f.value) + " loop overruns in a row (limit " + number_text(f.limit) + ")";
+    case StopReason::foreign_master: return foreign_master_text(f, joint);
+    case StopReason::duplicate_node: {
+      const std::string head = "duplicate node id " + std::to_string(f.node) + " on the bus";
+      if (joint.empty()) return head + ": a heartbeat with this daemon's own node-id";
+      const bool tpdo = (f.code & ~canopen::kNodeIdMask) == canopen::kCobIdTpdo1Base;
+      return head + " (" + joint + (tpdo ? "): two TPDO1 after one SYNC" : "): two heartbeats within half its producer time");
+    }
+    case StopReason::unexpected_boot_up: return "unexpected boot-up of " + node_text(joint, f.node);
+    case StopReason::unexpected_nmt_state: {
+      const auto state = static_cast<canopen::NmtState>(f.code);
+      const std::string name = canopen::is_known(state) ? std::string(canopen::to_string(state)) : "state " + std::to_string(f.code);
+      return "unexpected NMT state (" + name + ") from " + node_text(joint, f.node);
+    }
+    case StopReason::drive_left_enabled: {
+      const bool known = f.code < cia402::kAllStates.size();
+      const std::string now = known ? std::string(cia402::to_string(static_cast<cia402::State>(f.code))) : "an unknown state";
+      return joint + " drive left Operation enabled (now " + now +
+             ") without the master asking: another master on the bus?";
+    }
+    case StopReason::tpdo_length:
+      return node_text(joint, f.node) + " sent a TPDO" + std::to_string(f.code) + " of " + number_text(f.value) +
+             " bytes, " + number_text(f.limit) + " mapped: not the drive this daemon configured (a duplicate node id?)";
   }
   return "unknown finding";
 }

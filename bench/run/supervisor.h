@@ -7,8 +7,14 @@
 // bus-off makes every TPDO go missing, a drive fault makes the following error grow):
 //   operator_stop      SIGINT / SIGTERM
 //   bus_off            the CAN controller is bus-off (nothing reaches the drives)
+//   foreign_master     a frame only a master sends, not sent by this daemon: NMT, SYNC, an RPDO to a drive
+//   duplicate_node     two nodes with one node-id (a drive's, or this daemon's own)
 //   drive_fault        a drive reports CiA 402 Fault or Fault reaction active
 //   drive_emcy         an EMCY with an error code (not 0000h "error reset") arrived
+//   unexpected_boot_up a drive's boot-up the daemon did not cause (no reset sent)
+//   unexpected_nmt_state  a drive's heartbeat reports an NMT state the daemon did not command
+//   drive_left_enabled a drive left Operation enabled while the daemon held it there (not a fault)
+//   tpdo_length        a drive's TPDO of another length than its mapping
 //   heartbeat_lost     a drive's heartbeat did not arrive within its consumer time
 //   tpdo_missing       no TPDO1 from a drive for missing_tpdo_cycles cycles in a row
 //   hard_limit         a joint's measured angle is outside its hard range
@@ -20,6 +26,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -40,6 +47,13 @@ enum class StopReason : std::uint8_t {
   soft_limit,
   bus_error_passive,
   loop_overruns,
+  // Appended, so that the codes above keep their values in the Event topic.
+  foreign_master,
+  duplicate_node,
+  unexpected_boot_up,
+  unexpected_nmt_state,
+  drive_left_enabled,
+  tpdo_length,
 };
 
 std::string_view to_string(StopReason reason);
@@ -53,6 +67,21 @@ struct DriveObservation {
   // The drive's latest EMCY error code, from any cycle (0: none, or reset since): a Fault names it.
   std::uint16_t last_error_code = 0;
   bool heartbeat_lost = false;
+  std::uint8_t node = 0;  // its node-id, for the reports
+  bool unexpected_boot_up = false;
+  std::optional<std::uint8_t> unexpected_nmt_state{};  // the NMT state byte its heartbeat reported
+  std::optional<std::uint8_t> left_enabled_for{};      // left Operation enabled: the cia402::State now (0xFF unknown)
+  bool duplicate = false;                              // another node uses its node-id
+  std::uint16_t duplicate_cob_id = 0;                  // the frame that showed it (heartbeat or TPDO1)
+  // A TPDO of another length than mapped: its number, its length and the mapped one (bytes).
+  std::uint8_t tpdo_length_pdo = 0, tpdo_length_bytes = 0, tpdo_mapped_bytes = 0;
+};
+
+// A frame only a master sends that this daemon did not send (NMT 000h, SYNC 080h, an RPDO).
+struct ForeignMasterFrame {
+  std::uint16_t cob_id = 0;
+  std::uint8_t nmt_command = 0;  // NMT: the command specifier
+  std::uint8_t node = 0;         // NMT: the addressed node (0 = all); RPDO: the drive
 };
 
 struct CycleObservation {
@@ -64,6 +93,8 @@ struct CycleObservation {
   BusCondition bus = BusCondition::error_active;
   int overruns_in_a_row = 0;
   bool stop_requested = false;
+  std::optional<ForeignMasterFrame> foreign_master{};
+  std::uint8_t duplicate_master_node = 0;  // a heartbeat with this daemon's own node-id (0: none)
 };
 
 struct JointRange {
@@ -86,9 +117,12 @@ SupervisorLimits default_supervisor_limits(double hard_margin_rad = 0.05);
 struct Finding {
   StopReason reason = StopReason::none;
   int joint = -1;            // the joint (drive) concerned, or -1
-  std::uint16_t code = 0;    // drive_emcy, drive_fault: the EMCY error code (0: none known)
-  double value = 0.0;        // the measured quantity (rad, cycles, ...)
+  // drive_emcy, drive_fault: the EMCY error code (0: none known); foreign_master, duplicate_node: the
+  // CAN id; unexpected_nmt_state: the NMT state byte; drive_left_enabled: the cia402::State now.
+  std::uint16_t code = 0;
+  double value = 0.0;        // the measured quantity (rad, cycles, bytes, an NMT command, ...)
   double limit = 0.0;
+  std::uint8_t node = 0;     // the node-id concerned (foreign and NMT findings), or 0
   explicit operator bool() const { return reason != StopReason::none; }
 };
 

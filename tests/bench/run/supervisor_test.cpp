@@ -46,6 +46,13 @@ TEST(Supervisor, EachCheckFindsItsOwnFault) {
       {[](CycleObservation& o) { o.target_rad[1] = 0.54; o.actual_rad[1] = 0.54; }, StopReason::soft_limit, 1},
       {[](CycleObservation& o) { o.bus = BusCondition::error_passive; }, StopReason::bus_error_passive, -1},
       {[](CycleObservation& o) { o.overruns_in_a_row = 5; }, StopReason::loop_overruns, -1},
+      {[](CycleObservation& o) { o.foreign_master = ForeignMasterFrame{0x000, 0x80, 1}; }, StopReason::foreign_master, -1},
+      {[](CycleObservation& o) { o.duplicate_master_node = 127; }, StopReason::duplicate_node, -1},
+      {[](CycleObservation& o) { o.drives[2].duplicate = true; }, StopReason::duplicate_node, 2},
+      {[](CycleObservation& o) { o.drives[1].unexpected_boot_up = true; }, StopReason::unexpected_boot_up, 1},
+      {[](CycleObservation& o) { o.drives[0].unexpected_nmt_state = 0x7F; }, StopReason::unexpected_nmt_state, 0},
+      {[](CycleObservation& o) { o.drives[0].left_enabled_for = 1; }, StopReason::drive_left_enabled, 0},
+      {[](CycleObservation& o) { o.drives[1].tpdo_length_pdo = 1; }, StopReason::tpdo_length, 1},
   };
   for (const Case& c : cases) {
     CycleObservation o = nominal();
@@ -66,6 +73,49 @@ TEST(Supervisor, CausesComeBeforeTheirSymptoms) {
   o.bus = BusCondition::error_active;
   o.drives[1].fault = true;
   EXPECT_EQ(supervise(default_supervisor_limits(), o).reason, StopReason::drive_fault);
+}
+
+// Someone else on the bus is the cause of what the drives then do (a drive told to stop by another
+// master leaves Operation enabled, its TPDOs stop, its following error grows).
+TEST(Supervisor, AnotherMasterOrADuplicateNodeComesBeforeWhatTheDrivesDo) {
+  CycleObservation o = nominal();
+  o.drives[0].left_enabled_for = 1;
+  o.drives[0].fault = true;
+  o.drives[0].cycles_since_tpdo = 10;
+  o.foreign_master = ForeignMasterFrame{0x080, 0, 0};
+  EXPECT_EQ(supervise(default_supervisor_limits(), o).reason, StopReason::foreign_master);
+  o.foreign_master.reset();
+  o.drives[1].duplicate = true;
+  EXPECT_EQ(supervise(default_supervisor_limits(), o).reason, StopReason::duplicate_node);
+  o.drives[1].duplicate = false;
+  EXPECT_EQ(supervise(default_supervisor_limits(), o).reason, StopReason::drive_fault);
+  o.drives[0].fault = false;
+  EXPECT_EQ(supervise(default_supervisor_limits(), o).reason, StopReason::drive_left_enabled);
+}
+
+TEST(Supervisor, NamesForeignNodesAndMasters) {
+  EXPECT_EQ(describe(Finding{.reason = StopReason::unexpected_nmt_state, .joint = 0, .code = 0x7F, .node = 1}),
+            "unexpected NMT state (pre-operational) from knee (node 1)");
+  EXPECT_EQ(describe(Finding{.reason = StopReason::unexpected_boot_up, .joint = 0, .node = 1}),
+            "unexpected boot-up of knee (node 1)");
+  EXPECT_EQ(describe(Finding{.reason = StopReason::duplicate_node, .joint = 0, .code = 0x701, .node = 1}),
+            "duplicate node id 1 on the bus (knee): two heartbeats within half its producer time");
+  EXPECT_EQ(describe(Finding{.reason = StopReason::duplicate_node, .joint = 2, .code = 0x183, .node = 3}),
+            "duplicate node id 3 on the bus (ankle_ie): two TPDO1 after one SYNC");
+  EXPECT_EQ(describe(Finding{.reason = StopReason::duplicate_node, .node = 127}),
+            "duplicate node id 127 on the bus: a heartbeat with this daemon's own node-id");
+  EXPECT_EQ(describe(Finding{StopReason::foreign_master, -1, 0x000, 0x01, 0.0, 0}),
+            "another master on the bus: an NMT command (start remote node, all nodes) that this daemon did not send");
+  EXPECT_EQ(describe(Finding{.reason = StopReason::foreign_master, .code = 0x080}),
+            "another master on the bus: a SYNC (080h) that this daemon did not send");
+  EXPECT_EQ(describe(Finding{.reason = StopReason::foreign_master, .joint = 1, .code = 0x202, .node = 2}),
+            "another master on the bus: an RPDO (202h) to ankle_pf (node 2) that this daemon did not send");
+  EXPECT_EQ(describe(Finding{.reason = StopReason::drive_left_enabled, .joint = 0, .code = 1}),
+            "knee drive left Operation enabled (now Switch on disabled) without the master asking: another master on "
+            "the bus?");
+  EXPECT_EQ(describe(Finding{StopReason::tpdo_length, 0, 1, 6.0, 8.0, 1}),
+            "knee (node 1) sent a TPDO1 of 6 bytes, 8 mapped: not the drive this daemon configured (a duplicate node "
+            "id?)");
 }
 
 TEST(Supervisor, FollowingErrorOnlyWhileTracking) {

@@ -2,7 +2,9 @@
 // The safe stop every fault ends in: within 2 cycles of the finding, all drives are stopped and their
 // power stages off. Cycle 0 (the finding's cycle) sends Quick stop (the drive brakes on its quick-stop
 // ramp, 605Ah) to every drive; from cycle 1 on, Disable voltage (the power stage opens; the motor is
-// free). The position targets hold the measured pose meanwhile, so that a drive still in Operation
+// free), whatever state a drive was last heard in (Cia402Drive::disable_voltage: a silent drive is not
+// walked down from a stale Operation enabled), and by SDO as well as by RPDO (a drive another master put
+// in pre-operational takes no RPDO). The position targets hold the measured pose meanwhile, so that a drive still in Operation
 // enabled for one more cycle is not pulled anywhere. A drive in Fault ignores both, which is what
 // it should do: it is already disabled.
 //

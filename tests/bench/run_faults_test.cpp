@@ -376,6 +376,62 @@ TEST_P(RunFault, EndsInASafeStopWithinTwoCyclesAndKeepsTheRecording) {
 INSTANTIATE_TEST_SUITE_P(, RunFault, ::testing::ValuesIn(kFaults),
                          [](const ::testing::TestParamInfo<FaultCase>& info) { return std::string(info.param.name); });
 
+// ---- faults early and late --------------------------------------------------------------------------
+
+class RunFaultTime : public ::testing::Test {
+ protected:
+  legbench::test::TestDirectory dir_{"legbench_fault_time_"};
+  fs::path out() const { return dir_.dir() / "out"; }
+  CliRun run(const std::string& fault) {
+    return run_legbench(std::string("run ") + kScenario + kRunOptions + " --fault " + fault + " --out " +
+                            shell_quote(out().string()),
+                        dir_.dir());
+  }
+};
+
+// The drive stops hearing the daemon's heartbeat before its 1016h is even written (12 ms, 2 ms after the
+// first SYNC): it faults (8130h) once the consumer time has passed since the write, whatever the phase,
+// and the run ends in a safe stop. Before, a drive watched the master only from the first heartbeat it
+// heard, so this ran to exit 0.
+TEST_F(RunFaultTime, AnEarlyHeartbeatLossIsStillFound) {
+  for (const char* fault : {"knee:heartbeat-loss@0.012", "knee:heartbeat-loss@0.002"}) {
+    SCOPED_TRACE(fault);
+    fs::remove_all(out());
+    const CliRun result = run(fault);
+    ASSERT_EQ(result.exit_code, 3) << result.err;
+    const std::vector<fs::path> folders = run_folders(out());
+    ASSERT_EQ(folders.size(), 1u);
+    const std::optional<nlohmann::json> report = read_report(folders.front());
+    ASSERT_TRUE(report.has_value());
+    const std::string detail = (*report)["stop"]["detail"];
+    EXPECT_EQ((*report)["stop"]["reason"], "drive_fault") << detail;
+    EXPECT_NE(detail.find("knee"), std::string::npos) << detail;
+    EXPECT_NE(detail.find("8130h"), std::string::npos) << detail;
+  }
+}
+
+// A fault whose time the run never reaches is said, in the log and in the report; the run itself is the
+// nominal one.
+TEST_F(RunFaultTime, AFaultAfterTheRunsEndIsSaidNeverToHaveBeenApplied) {
+  const CliRun result = run("knee:silent@900");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find("--fault knee:silent@900 was never applied"), std::string::npos) << result.err;
+  const std::vector<fs::path> folders = run_folders(out());
+  ASSERT_EQ(folders.size(), 1u);
+  const std::optional<nlohmann::json> report = read_report(folders.front());
+  ASSERT_TRUE(report.has_value());
+  ASSERT_EQ((*report)["fault_notes"].size(), 1u) << report->dump(2);
+  EXPECT_NE((*report)["fault_notes"][0].get<std::string>().find("never applied"), std::string::npos);
+  EXPECT_NE(read_file(folders.front() / "report.md").find("never applied"), std::string::npos);
+}
+
+TEST_F(RunFaultTime, AFaultTimeBeyondADayIsBadInput) {
+  const CliRun result = run("knee:silent@1e9");
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  EXPECT_NE(result.err.find("knee:silent@1e9"), std::string::npos) << result.err;
+  EXPECT_TRUE(run_folders(out()).empty());
+}
+
 // ---- bad input -----------------------------------------------------------------------------------
 
 class RunBadInput : public ::testing::Test {

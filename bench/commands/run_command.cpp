@@ -15,6 +15,7 @@
 #include <iterator>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -44,6 +45,7 @@
 #include "bench/run/mode_control.h"
 #include "bench/run/model_check.h"
 #include "bench/run/recorded_statistics.h"
+#include "bench/run/recording_health.h"
 #include "bench/run/samples_table.h"
 #include "bench/run/run_recorder.h"
 #include "bench/run/run_report.h"
@@ -196,22 +198,74 @@ class ProgressReporter {
 
 // What is judged from the run's own recording: the motor duty and stance force
 // (bench/run/recorded_statistics.h) and the model check (bench/run/model_check.h); a run with no gait
-// in it (a safe stop before) has no model check.
+// in it (a safe stop before) has no model check. A recording that cannot be judged is a failed check
+// (recording_judged), never checks left out; a model_check.csv that cannot be written is a loss of the
+// recording (recording_complete).
 void model_check_into(bench::RunStatistics& statistics, const fs::path& run_dir, const config::Scenario& scenario,
-                      const config::BenchConfig& bench) {
+                      const config::BenchConfig& bench, bench::RecordingHealth& health) {
+  bench::ModelCheckResult check;
+  std::optional<bench::SamplesTable> samples;
   try {
-    const bench::SamplesTable samples = bench::SamplesTable::read_csv(run_dir / "samples.csv");
+    samples = bench::SamplesTable::read_csv(run_dir / "samples.csv");
     // The same code as `legbench check`'s, so that a recording is judged as the daemon judges.
-    const bench::ModelCheckResult check = bench::judge_recording(statistics, samples, scenario, bench.drives);
-    if (check.samples == 0) return;
-    bench::write_model_check_csv(run_dir / "model_check.csv", samples, check);
-    spdlog::info("model check over {} cycles: torque residual RMS {:.3f} / {:.3f} / {:.3f} N m, peak {:.3f} / {:.3f} / {:.3f} N m, "
-                 "peak reported {:.3f} / {:.3f} / {:.3f} N m", check.samples, check.rms_residual_Nm[0], check.rms_residual_Nm[1],
-                 check.rms_residual_Nm[2], check.peak_residual_Nm[0], check.peak_residual_Nm[1], check.peak_residual_Nm[2],
-                 check.peak_reported_Nm[0], check.peak_reported_Nm[1], check.peak_reported_Nm[2]);
+    check = bench::judge_recording(statistics, *samples, scenario, bench.drives);
   } catch (const std::exception& error) {
-    spdlog::error("model check: {}", error.what());
+    spdlog::error("the recording could not be judged (motor duty, temperatures, stance force, model check): {}", error.what());
+    statistics.recording_unjudged = true;
+    return;
   }
+  if (check.samples == 0) return;
+  try {
+    bench::write_model_check_csv(run_dir / "model_check.csv", *samples, check);
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    health.report("model_check.csv", 0, "file", error.what());
+  }
+  spdlog::info("model check over {} cycles: torque residual RMS {:.3f} / {:.3f} / {:.3f} N m, peak {:.3f} / {:.3f} / {:.3f} N m, "
+               "peak reported {:.3f} / {:.3f} / {:.3f} N m", check.samples, check.rms_residual_Nm[0], check.rms_residual_Nm[1],
+               check.rms_residual_Nm[2], check.peak_residual_Nm[0], check.peak_residual_Nm[1], check.peak_residual_Nm[2],
+               check.peak_reported_Nm[0], check.peak_reported_Nm[1], check.peak_reported_Nm[2]);
+}
+
+// The figures into the run folder; each one the run should have and did not get whole (gnuplot failed,
+// a full disk cut it short) is a loss of the recording. No gnuplot at all is a note, not a loss.
+void draw_figures_into(bench::RunSummary& summary, const fs::path& run_dir, const bench::FigureOptions& options,
+                       bench::RecordingHealth& health) {
+  const auto gnuplot = bench::find_gnuplot();
+  if (!gnuplot) {
+    summary.figures_note = "No figures: gnuplot is not installed (Debian package gnuplot-nox).";
+    return;
+  }
+  std::string why = "not drawn whole";
+  try {
+    summary.figures = bench::draw_run_figures(*gnuplot, run_dir, options);
+  } catch (const std::exception& error) {
+    summary.figures_note = std::string("The figures could not be drawn: ") + error.what() + ".";
+    why = error.what();
+    spdlog::warn("{}", summary.figures_note);
+  }
+  for (const bench::RunFigure& wanted : bench::run_figure_list(options)) {
+    const bool drawn = std::any_of(summary.figures.begin(), summary.figures.end(),
+                                   [&](const bench::RunFigure& f) { return f.file == wanted.file; });
+    if (!drawn) health.report(wanted.file, 0, "file", why);
+  }
+}
+
+// What the recording lost, into the statistics the verdict is made of.
+void recording_losses_into(bench::RunStatistics& statistics, const bench::RunRecorder& recorder,
+                           const bench::RecordingHealth& health) {
+  statistics.recording_lost = recorder.lost() + health.items_lost();
+  statistics.recording_write_failed = health.failed();
+}
+
+// A run the bench refused before any drive was enabled (exit 2: bus load, identity, a drive that does
+// not boot) moved nothing: its folder goes, as the README promises; a run that got further keeps it.
+bool refused_before_enable(const bench::LoopOutcome& outcome) {
+  if (outcome.setup_error.empty()) return false;
+  return std::none_of(outcome.phases.begin(), outcome.phases.end(), [](const bench::PhaseSpan& p) {
+    return p.phase == bench::RunPhase::enable || p.phase == bench::RunPhase::ramp || p.phase == bench::RunPhase::gait ||
+           p.phase == bench::RunPhase::rest || p.phase == bench::RunPhase::disable;
+  });
 }
 
 // OUT/NAME, or OUT/NAME-2, -3... when a run of the same second is there already.
@@ -308,17 +362,29 @@ int run_daemon(const RunOptions& options) {
   // The run folder once everything that can refuse the run before it starts has had its say (the
   // files, the bus), so that a refused run leaves no half-made folder behind.
   const fs::path run_dir = make_run_folder(options.out, utc_stamp(started, "%Y%m%dT%H%M%SZ") + "-" + scenario.name);
-  std::error_code ec;
-  fs::copy_file(options.scenario, run_dir / "scenario.yaml", fs::copy_options::overwrite_existing, ec);
   spdlog::info("run {}: scenario {} on {} ({}), modes {}/{}/{}, folder {}", run_id, scenario.name,
                bench.embedded() ? "the embedded emulator" : bench.bus, options.lockstep ? "lockstep" : "real time",
                config::to_string(scenario.control.modes[0]), config::to_string(scenario.control.modes[1]),
                config::to_string(scenario.control.modes[2]), run_dir.string());
   // The bus's candump log, on a connection of its own (a log that cannot be made is worth a warning,
   // not the run).
+  // Every writer of the folder reports what it could not write here: the loop stops the leg at the first
+  // failure (supervisor: recording_failed), and the verdict and the report say what was lost.
+  bench::RecordingHealth health;
+  {
+    // copy_file would leave a cut copy behind on a full disk: the text goes through the atomic writer.
+    std::ifstream scenario_in(options.scenario, std::ios::binary);
+    const std::string scenario_copy{std::istreambuf_iterator<char>(scenario_in), {}};
+    try {
+      bench::write_file_atomically(run_dir / "scenario.yaml", scenario_copy);
+    } catch (const std::exception& error) {
+      health.report("scenario.yaml", 0, "file", error.what());
+    }
+  }
   std::unique_ptr<bench::BusLog> bus_log;
   try {
-    bus_log = std::make_unique<bench::BusLog>(can::open_bus(bus_url), run_dir / "bus.log", bench::log_interface_name(bench.bus));
+    bus_log = std::make_unique<bench::BusLog>(can::open_bus(bus_url), run_dir / "bus.log", bench::log_interface_name(bench.bus),
+                                              &health);
   } catch (const std::exception& error) {
     spdlog::warn("no bus log: {}", error.what());
   }
@@ -351,7 +417,7 @@ int run_daemon(const RunOptions& options) {
                 e.source.view(), e.text.view());
     const std::lock_guard lock(notable_mutex);
     if (notable.size() < 200) notable.push_back(fmt::format("{:.6f} s {}: {}", t, e.source.view(), e.text.view()));
-  });
+  }, &health);
 
   loop::RealtimeReport realtime;
   if (!options.lockstep) {
@@ -382,23 +448,45 @@ int run_daemon(const RunOptions& options) {
     outcome = loop.run();
   }
   recorder.finish();
+  if (bus_log) {
+    bus_log->stop();
+    if (!bus_log->failure().empty()) spdlog::warn("the bus log ended early: {}", bus_log->failure());
+  }
   if (outcome.clamped_torque_set_points > 0) {
     spdlog::warn("cst: {} torque set-points were limited to the drives' max torque (6072h)",
                  outcome.clamped_torque_set_points);
   }
+  if (refused_before_enable(outcome)) {
+    if (embedded) embedded->stop();
+    if (publisher) publisher->stop();
+    std::error_code removed;
+    fs::remove_all(run_dir, removed);
+    if (removed) spdlog::warn("{}: the refused run's folder could not be removed: {}", run_dir.string(), removed.message());
+    spdlog::error("{}", outcome.setup_error);
+    std::fprintf(stderr, "legbench run: the bench refused the run: %s (nothing moved; no run folder is kept)\n",
+                 outcome.setup_error.c_str());
+    return kExitBadInput;
+  }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  // The verdict.
+  // What the recording holds: the model check and the figures, then the verdict over all of it.
   loop::CycleStatsReader reader;
   loop::CycleSummary cycles;
   reader.read(loop.cycle_stats(), cycles);
   outcome.statistics.wakeup_latency_p999_s = cycles.wakeup_latency.p999_us * 1e-6;
   if (queue) outcome.statistics.telemetry_loss = queue->counts().loop_overflows + queue->counts().status_overflows;
-  model_check_into(outcome.statistics, run_dir, scenario, bench);
+  model_check_into(outcome.statistics, run_dir, scenario, bench, health);
+  bench::RunSummary summary;
+  draw_figures_into(summary, run_dir,
+                    {.contact = scenario.contact.has_value() && embedded != nullptr,
+                     .model_check = fs::exists(run_dir / "model_check.csv"),
+                     .title = run_id},
+                    health);
+  recording_losses_into(outcome.statistics, recorder, health);
   bench::RunFacts facts{.planned_gait_cycles = outcome.planned_gait_cycles,
                         .safe_stopped = outcome.stop.has_value() || !outcome.setup_error.empty(),
                         .real_time = !options.lockstep};
-  const bench::AcceptanceVerdict verdict = bench::evaluate_acceptance(scenario.acceptance, outcome.statistics, facts);
+  bench::AcceptanceVerdict verdict = bench::evaluate_acceptance(scenario.acceptance, outcome.statistics, facts);
   if (queue) {
     telemetry::AcceptanceResultSample result;
     result.passed = verdict.passed;
@@ -407,14 +495,9 @@ int run_daemon(const RunOptions& options) {
     }
     queue->post(result);
   }
-  if (bus_log) {
-    bus_log->stop();
-    if (!bus_log->failure().empty()) spdlog::warn("the bus log ended early: {}", bus_log->failure());
-  }
   if (embedded) embedded->stop();
   if (publisher) publisher->stop();
 
-  bench::RunSummary summary;
   summary.run_id = run_id;
   summary.scenario = scenario.name;
   summary.scenario_source = options.scenario;
@@ -432,11 +515,11 @@ int run_daemon(const RunOptions& options) {
   if (outcome.stop) {
     summary.stop_reason = std::string(bench::to_string(outcome.stop->reason));
     summary.stop_detail = bench::describe(*outcome.stop);
+    if (outcome.stop->reason == bench::StopReason::recording_failed) summary.stop_detail += ": " + health.describe();
   } else if (!outcome.setup_error.empty()) {
     summary.stop_reason = "setup";
     summary.stop_detail = outcome.setup_error;
   }
-  summary.verdict = verdict;
   summary.wakeup_latency = cycles.wakeup_latency;
   summary.compute_time = cycles.compute_time;
   summary.overruns = cycles.overruns;
@@ -446,7 +529,6 @@ int run_daemon(const RunOptions& options) {
     summary.telemetry_overflows = stats.queue.loop_overflows + stats.queue.status_overflows;
   }
   summary.recorded_rows = recorder.rows_written();
-  summary.recording_lost = recorder.lost();
   summary.frames_sent = master.stats().frames_sent;
   summary.frames_received = master.stats().frames_received;
   for (const auto& drive : drives) summary.tpdos_missed += master.status(drive->node()).tpdo_missed;
@@ -456,27 +538,46 @@ int run_daemon(const RunOptions& options) {
     summary.notable_events = notable;
   }
   summary.bench_config = bench;
-  if (const auto gnuplot = bench::find_gnuplot()) {
-    const bench::FigureOptions figures{.contact = scenario.contact.has_value() && embedded != nullptr,
-                                       .model_check = fs::exists(run_dir / "model_check.csv"),
-                                       .title = run_id};
-    try {
-      summary.figures = bench::draw_run_figures(*gnuplot, run_dir, figures);
-    } catch (const std::exception& error) {
-      summary.figures_note = std::string("The figures could not be drawn: ") + error.what() + ".";
-      spdlog::warn("{}", summary.figures_note);
-    }
-  } else {
-    summary.figures_note = "No figures: gnuplot is not installed (Debian package gnuplot-nox).";
+  // The verdict and what the recording lost, again before each report file: a report file that cannot
+  // be written is a loss too, and the files written after it say so.
+  const auto update_verdict = [&] {
+    recording_losses_into(outcome.statistics, recorder, health);
+    verdict = bench::evaluate_acceptance(scenario.acceptance, outcome.statistics, facts);
+    summary.verdict = verdict;
+    summary.recording_lost = outcome.statistics.recording_lost;
+    summary.recording_losses = health.losses();
+    summary.files = run_folder_files(run_dir);
+  };
+  update_verdict();
+  try {
+    bench::write_report_markdown(run_dir, summary);
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    health.report("report.md", 0, "file", error.what());
+    update_verdict();
   }
-  summary.files = run_folder_files(run_dir);
-  bench::write_run_report(run_dir, summary);
+  // summary.json is the run's record for every tool: without it the run has no outcome on disk.
+  const auto write_summary = [&]() -> bool {
+    try {
+      bench::write_summary_json(run_dir, summary);
+      return true;
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "legbench run: %s: the run's outcome is not on disk (verdict %s; %s)\n", error.what(),
+                   verdict.passed ? "PASS" : "FAIL", health.describe().empty() ? "nothing else lost" : health.describe().c_str());
+      return false;
+    }
+  };
+  if (!write_summary()) return kExitSafeStop;
   try {
     bench::write_html_report(run_dir, run_dir / "report.html");
   } catch (const std::exception& error) {
-    spdlog::warn("report.html: {}", error.what());  // report.md and summary.json are written
+    spdlog::error("report.html: {}", error.what());
+    health.report("report.html", 0, "file", error.what());
+    update_verdict();
+    if (!write_summary()) return kExitSafeStop;
   }
   if (!options.quiet) std::fprintf(stdout, "%s", bench::summary_text(summary).c_str());
+  if (health.failed()) spdlog::error("the run's recording is incomplete: {}", health.describe());
   spdlog::info("run {}: {} ({})", run_id, verdict.passed ? "PASS" : "FAIL", (run_dir / "report.md").string());
 
   if (!outcome.setup_error.empty()) {

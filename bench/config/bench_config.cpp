@@ -24,18 +24,28 @@ int integer_in(const YamlMap& map, std::string_view key, long long min, long lon
   return static_cast<int>(value);
 }
 
-double positive_deg(const YamlMap& map, std::string_view key, double current_rad) {
+// An angle or angular rate in degrees within (min, max]: every one of them sets a stop threshold, a
+// window written to the drives or the length of a ramp, so none may be 0, tiny or absurd (a ramp at
+// 1e-300 deg/s would never end).
+double degrees_in(const YamlMap& map, std::string_view key, double current_rad, double min_deg, double max_deg,
+                  std::string_view unit) {
   if (!map.has(key)) return current_rad;
   const double value = map.number(key);
-  if (!(value > 0.0)) map.fail(key, "must be > 0 deg (got " + plant::number_text(value) + ")");
+  if (!(value >= min_deg && value <= max_deg)) {
+    map.fail(key, "must be from " + plant::number_text(min_deg) + " to " + plant::number_text(max_deg) + " " + std::string(unit) +
+                      " (got " + plant::number_text(value) + ")");
+  }
   return value * kDegToRad;
 }
 
 void parse_limits(const YamlMap& limits, BenchLimits& out) {
-  out.following_error_stop_rad = positive_deg(limits, "following_error_stop_deg", out.following_error_stop_rad);
-  out.following_error_window_rad = positive_deg(limits, "following_error_window_deg", out.following_error_window_rad);
-  out.hard_margin_rad = positive_deg(limits, "hard_margin_deg", out.hard_margin_rad);
-  out.ramp_speed_radps = positive_deg(limits, "ramp_speed_deg_per_s", out.ramp_speed_radps);
+  // The joints move within about 130 deg (config::kJointRangesDeg): a threshold beyond 45 deg protects
+  // nothing; the ramp's speed bounds its duration (at 1 deg/s the longest ramp takes about 2 minutes).
+  out.following_error_stop_rad = degrees_in(limits, "following_error_stop_deg", out.following_error_stop_rad, 0.01, 45.0, "deg");
+  out.following_error_window_rad =
+      degrees_in(limits, "following_error_window_deg", out.following_error_window_rad, 0.01, 45.0, "deg");
+  out.hard_margin_rad = degrees_in(limits, "hard_margin_deg", out.hard_margin_rad, 0.01, 30.0, "deg");
+  out.ramp_speed_radps = degrees_in(limits, "ramp_speed_deg_per_s", out.ramp_speed_radps, 1.0, 360.0, "deg/s");
   if (limits.has("missing_tpdo_cycles")) out.missing_tpdo_cycles = integer_in(limits, "missing_tpdo_cycles", 1, 1000);
   if (limits.has("overruns_in_a_row")) out.overruns_in_a_row = integer_in(limits, "overruns_in_a_row", 1, 100000);
 }

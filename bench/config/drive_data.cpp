@@ -17,11 +17,15 @@ using plant::DriveSet;
 constexpr double kRpmToRadps = 2.0 * std::numbers::pi / 60.0;
 constexpr double kGcm2ToKgm2 = 1e-7;
 
-// A number that must be > 0 (or >= 0 with allow_zero).
-double positive(const YamlMap& map, const char* key, bool allow_zero = false) {
+// A number within [min, max], in the file's unit. The ranges are those of small brushed DC drives of
+// the maxon kind a prosthesis carries, wide enough for any of them: every one of these numbers sets a
+// time constant, a rate or a limit of the emulator's physics and the master's scaling, and a 1e-300 or
+// a 1e300 there is a cascade that never settles or a ramp that never ends, not a drive.
+double within(const YamlMap& map, const char* key, double min, double max) {
   const double value = map.number(key);
-  if (allow_zero ? value < 0.0 : value <= 0.0) {
-    map.fail(key, std::string("must be ") + (allow_zero ? ">= 0" : "> 0") + " (got " + map.get(key).Scalar() + ")");
+  if (!(value >= min && value <= max)) {
+    map.fail(key, "must be from " + plant::number_text(min) + " to " + plant::number_text(max) + " (got " +
+                      map.get(key).Scalar() + ")");
   }
   return value;
 }
@@ -36,16 +40,16 @@ plant::MotorParameters read_motor(const YamlMap& m, const std::string& id) {
   plant::MotorParameters motor;
   motor.id = id;
   motor.name = m.string("name");
-  motor.nominal_voltage_V = positive(m, "nominal_voltage_V");
-  motor.nominal_torque_Nm = positive(m, "nominal_torque_mNm") * 1e-3;
-  motor.stall_torque_Nm = positive(m, "stall_torque_mNm") * 1e-3;
-  motor.torque_constant_Nm_per_A = positive(m, "torque_constant_mNm_per_A") * 1e-3;
-  motor.speed_constant_radps_per_V = positive(m, "speed_constant_rpm_per_V") * kRpmToRadps;
-  motor.terminal_resistance_ohm = positive(m, "terminal_resistance_ohm");
-  motor.terminal_inductance_H = m.has("terminal_inductance_mH") ? positive(m, "terminal_inductance_mH", true) * 1e-3 : 0.0;
-  motor.rotor_inertia_kgm2 = positive(m, "rotor_inertia_gcm2") * kGcm2ToKgm2;
-  motor.nominal_current_A = positive(m, "nominal_current_A");
-  motor.max_speed_radps = positive(m, "max_speed_rpm") * kRpmToRadps;
+  motor.nominal_voltage_V = within(m, "nominal_voltage_V", 1.0, 100.0);
+  motor.nominal_torque_Nm = within(m, "nominal_torque_mNm", 0.1, 1e4) * 1e-3;
+  motor.stall_torque_Nm = within(m, "stall_torque_mNm", 0.1, 1e5) * 1e-3;
+  motor.torque_constant_Nm_per_A = within(m, "torque_constant_mNm_per_A", 0.1, 1e4) * 1e-3;
+  motor.speed_constant_radps_per_V = within(m, "speed_constant_rpm_per_V", 0.1, 1e5) * kRpmToRadps;
+  motor.terminal_resistance_ohm = within(m, "terminal_resistance_ohm", 1e-3, 1e3);
+  motor.terminal_inductance_H = m.has("terminal_inductance_mH") ? within(m, "terminal_inductance_mH", 0.0, 100.0) * 1e-3 : 0.0;
+  motor.rotor_inertia_kgm2 = within(m, "rotor_inertia_gcm2", 1e-3, 1e5) * kGcm2ToKgm2;
+  motor.nominal_current_A = within(m, "nominal_current_A", 1e-3, 100.0);
+  motor.max_speed_radps = within(m, "max_speed_rpm", 10.0, 1e5) * kRpmToRadps;
   if (motor.stall_torque_Nm < motor.nominal_torque_Nm) {
     m.fail("stall_torque_mNm", "must not be below nominal_torque_mNm");
   }
@@ -63,15 +67,15 @@ plant::GearheadParameters read_gearhead(const YamlMap& g, const std::string& id)
   plant::GearheadParameters gear;
   gear.id = id;
   gear.name = g.string("name");
-  gear.ratio = positive(g, "ratio");
+  gear.ratio = within(g, "ratio", 1.0, 1e4);
   const long long stages = to_integer(g.file(), g.require("stages"), g.path("stages"));
   if (stages < 1 || stages > 10) g.fail("stages", "must be 1 to 10");
   gear.stages = static_cast<int>(stages);
   gear.efficiency = efficiency(g, "efficiency");
-  gear.mass_inertia_kgm2 = positive(g, "mass_inertia_gcm2", true) * kGcm2ToKgm2;
-  gear.max_continuous_torque_Nm = positive(g, "max_continuous_torque_Nm");
-  gear.max_intermittent_torque_Nm = positive(g, "max_intermittent_torque_Nm");
-  gear.max_input_speed_radps = positive(g, "max_input_speed_rpm") * kRpmToRadps;
+  gear.mass_inertia_kgm2 = within(g, "mass_inertia_gcm2", 0.0, 1e5) * kGcm2ToKgm2;
+  gear.max_continuous_torque_Nm = within(g, "max_continuous_torque_Nm", 1e-3, 1e4);
+  gear.max_intermittent_torque_Nm = within(g, "max_intermittent_torque_Nm", 1e-3, 1e4);
+  gear.max_input_speed_radps = within(g, "max_input_speed_rpm", 10.0, 1e5) * kRpmToRadps;
   return gear;
 }
 
@@ -98,13 +102,13 @@ plant::LinkageParameters read_linkage(const std::string& file, const YAML::Node&
   if (type == "ball_screw_lever") {
     const YamlMap l(file, node, path, {"type", "lead_mm", "lever_arm_mm", "efficiency"});
     linkage.type = plant::LinkageType::ball_screw_lever;
-    linkage.lead_m = positive(l, "lead_mm") * 1e-3;
-    linkage.lever_arm_m = positive(l, "lever_arm_mm") * 1e-3;
+    linkage.lead_m = within(l, "lead_mm", 0.1, 100.0) * 1e-3;
+    linkage.lever_arm_m = within(l, "lever_arm_mm", 1.0, 1000.0) * 1e-3;
     linkage.efficiency = efficiency(l, "efficiency");
   } else if (type == "gear_stage") {
     const YamlMap l(file, node, path, {"type", "ratio", "efficiency"});
     linkage.type = plant::LinkageType::gear_stage;
-    linkage.ratio = positive(l, "ratio");
+    linkage.ratio = within(l, "ratio", 0.01, 100.0);
     linkage.efficiency = efficiency(l, "efficiency");
   } else {
     head.fail("type", "expected ball_screw_lever or gear_stage, got '" + type + "'");
@@ -180,7 +184,7 @@ DriveSet parse_drive_data(const std::string& yaml_text, const std::string& displ
     out[i].linkage = pick(d, "linkage", linkages, "linkage");
     out[i].encoder = pick(d, "encoder", encoders, "encoder");
     if (d.has("output_current_limit_A")) {
-      out[i].output_current_limit_A = positive(d, "output_current_limit_A");
+      out[i].output_current_limit_A = within(d, "output_current_limit_A", 1e-3, 200.0);
       if (out[i].output_current_limit_A < out[i].motor.nominal_current_A) {
         d.fail("output_current_limit_A", "must not be below the motor's nominal current (" +
                                              d.get("output_current_limit_A").Scalar() + " A < " +

@@ -42,7 +42,8 @@ AcceptanceVerdict evaluate_acceptance(const config::AcceptanceLimits& limits, co
   }
   for (int j = 0; j < kJointCount; ++j) {
     const double limit = limits.motor_duty_max[j];
-    checks.push_back({std::string("motor_duty_") + kJointNames[j], s.motor_duty[j], limit, "fraction", s.motor_duty[j] <= limit});
+    checks.push_back({std::string("motor_duty_") + kJointNames[j], s.motor_duty[j], limit, "fraction",
+                      !s.recording_unjudged && s.motor_duty[j] <= limit});
   }
   if (s.drive_temperature_recorded) {
     for (int j = 0; j < kJointCount; ++j) {
@@ -92,6 +93,10 @@ AcceptanceVerdict evaluate_acceptance(const config::AcceptanceLimits& limits, co
   }
   checks.push_back({"telemetry_loss", static_cast<double>(s.telemetry_loss), static_cast<double>(limits.telemetry_loss_max),
                     "count", s.telemetry_loss <= static_cast<std::uint64_t>(limits.telemetry_loss_max)});
+  if (s.recording_unjudged) checks.push_back({"recording_judged", 0.0, 1.0, "fraction", false});
+  if (s.recording_write_failed || s.recording_lost > 0) {
+    checks.push_back({"recording_complete", static_cast<double>(s.recording_lost), 0.0, "count", false});
+  }
   verdict.passed = std::all_of(checks.begin(), checks.end(), [](const AcceptanceCheck& c) { return c.passed; });
   return verdict;
 }

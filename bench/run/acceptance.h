@@ -26,6 +26,13 @@
 //   overruns                      loop cycles that overran (real time; lockstep: always 0)
 //   wakeup_latency_p999           us (real-time runs only)
 //   telemetry_loss                samples the DDS ring dropped
+//   recording_judged              the checks taken from the recording (motor duty, drive temperature,
+//                                 stance force, the model check) could be computed; only when they could
+//                                 not (an unreadable samples.csv): FAILED, measured 0, and the motor duty
+//                                 checks with it, so that no check the run was owed is silently absent
+//   recording_complete            rows, lines, frames and files of the run folder that could not be
+//                                 recorded (a full disk, a file-size limit, a full ring), limit 0; only
+//                                 when something was lost (recording_health.h)
 
 #include <array>
 #include <cstdint>
@@ -57,6 +64,11 @@ struct RunStatistics {
   plant::JointVector torque_residual_rms_Nm = plant::JointVector::Zero();
   plant::JointVector torque_residual_peak_Nm = plant::JointVector::Zero();
   plant::JointVector torque_residual_fraction = plant::JointVector::Zero();
+  // The recording itself (run_recorder.h, recording_health.h): what it could not take, and whether the
+  // checks above that come from it could be computed at all.
+  std::uint64_t recording_lost = 0;
+  bool recording_write_failed = false;
+  bool recording_unjudged = false;
 
   void add_tracking(const plant::JointVector& target_rad, const plant::JointVector& actual_rad) noexcept;
   void add_currents(const plant::JointVector& current_A) noexcept;

@@ -275,6 +275,7 @@ void BenchLoop::observe(CycleObservation& o) {
   o.bus = bus_condition(parts_.master.bus_error_state());
   o.overruns_in_a_row = static_cast<int>(std::min<std::uint64_t>(cycle_stats_.overruns_in_a_row(), 1'000'000));
   o.stop_requested = stop_requested_.load(std::memory_order_relaxed);
+  o.recording_failed = parts_.recorder.recording_failed();
   if (o.tracking && current_ == RunPhase::gait) outcome_.statistics.add_tracking(o.target_rad, o.actual_rad);
   plant::JointVector currents;
   for (int j = 0; j < kJointCount; ++j) currents[j] = parts_.drives[j]->current_A();

@@ -1,8 +1,15 @@
 #include "bench/run/embedded_bench.h"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <charconv>
+#include <limits>
+#include <optional>
+#include <string_view>
 #include <spdlog/spdlog.h>
 
 #include "bench/run/feedforward_model.h"
@@ -12,13 +19,51 @@ namespace legbench::bench {
 
 namespace {
 
+constexpr std::string_view kSocketPrefix = "legbench-";
+
+// The PID in "legbench-PID-N.sock" or "legbench-PID-N.sock.ctl", the names fresh_socket_path() makes;
+// nullopt for any other name.
+std::optional<pid_t> embedded_socket_owner(const std::string& name) {
+  if (!name.starts_with(kSocketPrefix)) return std::nullopt;
+  std::string_view rest = std::string_view(name).substr(kSocketPrefix.size());
+  if (rest.ends_with(".ctl")) rest.remove_suffix(4);
+  if (!rest.ends_with(".sock")) return std::nullopt;
+  rest.remove_suffix(5);
+  const std::size_t dash = rest.find('-');
+  if (dash == std::string_view::npos || dash == 0 || dash + 1 == rest.size()) return std::nullopt;
+  const auto all_digits = [](std::string_view t) { return std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }); };
+  if (!all_digits(rest.substr(0, dash)) || !all_digits(rest.substr(dash + 1))) return std::nullopt;
+  long long pid = 0;
+  const auto [end, error] = std::from_chars(rest.data(), rest.data() + dash, pid);
+  if (error != std::errc() || pid <= 0 || pid > std::numeric_limits<pid_t>::max()) return std::nullopt;
+  return static_cast<pid_t>(pid);
+}
+
 std::filesystem::path fresh_socket_path() {
   static std::atomic<int> counter{0};
   return std::filesystem::temp_directory_path() /
-         ("legbench-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".sock");
+         (std::string(kSocketPrefix) + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".sock");
 }
 
 }  // namespace
+
+std::size_t remove_stale_embedded_sockets(const std::filesystem::path& dir) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    std::error_code type_error;
+    if (!entry.is_socket(type_error)) continue;  // only sockets: never a user's file of a similar name
+    const std::optional<pid_t> owner = embedded_socket_owner(entry.path().filename().string());
+    // ESRCH: no such process. EPERM means it lives (another user's): left alone, as is our own.
+    if (!owner || *owner == ::getpid() || ::kill(*owner, 0) == 0 || errno != ESRCH) continue;
+    std::error_code remove_error;
+    if (std::filesystem::remove(entry.path(), remove_error)) {
+      ++removed;
+      spdlog::debug("removed {}, left by the embedded bench of process {}, which is gone", entry.path().string(), *owner);
+    }
+  }
+  return removed;
+}
 
 plant::JointVector embedded_home_angles(const config::Scenario& scenario) { return scenario.joints.sample(0.0).q; }
 
@@ -26,6 +71,8 @@ EmbeddedBench::EmbeddedBench(const config::Scenario& scenario, const plant::LegP
                              const config::BenchConfig& bench, bool lockstep,
                              const std::vector<emulator::FaultSpec>& faults, ContactFeed* contact)
     : socket_path_(fresh_socket_path()), hip_source_(scenario.hip_motion()) {
+  // A daemon that was killed could not remove its hub's sockets; the next one does.
+  remove_stale_embedded_sockets(socket_path_.parent_path());
   can::VirtualHubOptions hub;
   hub.socket_path = socket_path_.string();
   hub.pacing = !lockstep;

@@ -27,6 +27,11 @@
 
 namespace legbench::bench {
 
+// The sockets an embedded bench of a process that is gone left in `dir` (a daemon that was killed:
+// legbench-PID-N.sock and .ctl, PID dead); removed, and how many. Sockets of live processes stay.
+// Every embedded bench calls it on the temp directory before it makes its own.
+std::size_t remove_stale_embedded_sockets(const std::filesystem::path& dir);
+
 // Where the emulated leg stands at power-on, and so the angles the daemon homes the drives at.
 plant::JointVector embedded_home_angles(const config::Scenario& scenario);
 

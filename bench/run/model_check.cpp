@@ -2,7 +2,10 @@
 
 #include <array>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <limits>
 #include <string>
@@ -247,7 +250,16 @@ void write_model_check_csv(const std::filesystem::path& path, const SamplesTable
     }
     std::fprintf(out, "\n");
   }
-  if (std::fclose(out) != 0) throw std::runtime_error(path.string() + ": cannot write the model check");
+  // A write that failed (a full disk) shows in the stream's error flag or at the close: a file cut short
+  // is removed rather than left to be read as the whole check.
+  const bool write_failed = std::ferror(out) != 0;
+  const int error = errno;
+  if (std::fclose(out) != 0 || write_failed) {
+    const std::string why = std::strerror(write_failed ? error : errno);
+    std::error_code ignored;
+    std::filesystem::remove(path, ignored);
+    throw std::runtime_error(path.string() + ": cannot write the model check (" + why + ")");
+  }
 }
 
 }  // namespace legbench::bench

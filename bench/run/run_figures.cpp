@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <stdexcept>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -92,18 +93,33 @@ std::string run_figures_script(const fs::path& dir, const FigureOptions& options
   return s;
 }
 
+namespace {
+
+// A PNG ends with its IEND chunk (length 0, type, CRC): a file cut off mid-write does not.
+bool whole_png(const fs::path& path) {
+  constexpr std::string_view kIend("\0\0\0\0IEND\xAE\x42\x60\x82", 12);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in || in.tellg() < static_cast<std::streamoff>(8 + kIend.size())) return false;
+  in.seekg(-static_cast<std::streamoff>(kIend.size()), std::ios::end);
+  std::string tail(kIend.size(), '\0');
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  return in && tail == kIend;
+}
+
+}  // namespace
+
 std::vector<RunFigure> draw_run_figures(const fs::path& gnuplot, const fs::path& dir, const FigureOptions& options) {
   const std::string script = run_figures_script(dir, options);
   {
     std::ofstream out(dir / "figures.gp", std::ios::trunc);
     out << script;
+    out.close();
     if (!out) throw std::runtime_error((dir / "figures.gp").string() + ": cannot write the figure script");
   }
   run_gnuplot(gnuplot, script);
   std::vector<RunFigure> drawn;
   for (const RunFigure& figure : run_figure_list(options)) {
-    std::error_code ec;
-    if (fs::is_regular_file(dir / figure.file, ec) && fs::file_size(dir / figure.file, ec) > 0) drawn.push_back(figure);
+    if (whole_png(dir / figure.file)) drawn.push_back(figure);
   }
   return drawn;
 }

@@ -29,8 +29,9 @@ struct FigureOptions {
 std::string run_figures_script(const std::filesystem::path& dir, const FigureOptions& options);
 std::vector<RunFigure> run_figure_list(const FigureOptions& options);
 
-// Writes figures.gp and draws the figures; the figures gnuplot made. std::runtime_error when gnuplot
-// cannot be run or fails.
+// Writes figures.gp and draws the figures; the figures gnuplot made whole (a PNG cut short by a full
+// disk, or empty, is not one). std::runtime_error when figures.gp cannot be written, or gnuplot cannot
+// be run or fails.
 std::vector<RunFigure> draw_run_figures(const std::filesystem::path& gnuplot, const std::filesystem::path& dir,
                                         const FigureOptions& options);
 

@@ -20,12 +20,6 @@ std::string_view severity_name(telemetry::Severity severity) {
   return "info";
 }
 
-std::ofstream open_or_throw(const std::filesystem::path& path) {
-  std::ofstream file(path, std::ios::trunc);
-  if (!file) throw std::runtime_error(path.string() + ": cannot create the run's recording");
-  return file;
-}
-
 }  // namespace
 
 std::string samples_csv_header() {
@@ -42,17 +36,20 @@ std::string samples_csv_header() {
 }
 
 RunRecorder::RunRecorder(const std::filesystem::path& dir, std::size_t capacity, std::size_t flush_rows,
-                         EventCallback on_event)
-    : samples_path_(dir / "samples.csv"),
+                         EventCallback on_event, RecordingHealth* health)
+    : health_(health != nullptr ? health : &own_health_),
+      samples_path_(dir / "samples.csv"),
       events_path_(dir / "events.log"),
-      samples_(open_or_throw(samples_path_)),
-      events_(open_or_throw(events_path_)),
+      samples_(samples_path_),
+      events_(events_path_),
       ring_(capacity),
       event_ring_(kEventRingCapacity),
       on_event_(std::move(on_event)),
       flush_rows_(flush_rows == 0 ? 1 : flush_rows) {
-  samples_ << samples_csv_header() << '\n';
-  samples_.flush();
+  batch_.reserve(flush_rows_ * 512);
+  // A header that cannot be written: no row can be either. Reported, so that the loop stops the run
+  // before anything moves.
+  if (!samples_.append(samples_csv_header() + "\n")) health_->report("samples.csv", 0, "rows", samples_.error_text());
   writer_ = std::thread([this] { writer_main(); });
 }
 
@@ -69,11 +66,13 @@ void RunRecorder::write_event(const telemetry::EventSample& e) {
 
 void RunRecorder::event(double run_time_s, std::string_view severity, std::string_view source, std::string_view text) {
   const std::lock_guard lock(events_mutex_);
-  if (!events_.is_open()) return;
+  if (!events_open_) return;
   char time[32];
   std::snprintf(time, sizeof time, "%.6f", run_time_s);
-  events_ << time << ' ' << severity << ' ' << source << ": " << text << '\n';
-  events_.flush();
+  std::string line(time);
+  line.append(" ").append(severity).append(" ").append(source).append(": ").append(text).append("\n");
+  if (events_.append(line)) return;
+  if (events_lost_++ == 0) health_->report("events.log", 1, "lines", events_.error_text());
 }
 
 void RunRecorder::write_row(const CycleRecord& r) {
@@ -98,7 +97,23 @@ void RunRecorder::write_row(const CycleRecord& r) {
   for (double p : r.hip_position_m) n += std::snprintf(buffer + n, sizeof buffer - n, ",%.9g", p);
   std::snprintf(buffer + n, sizeof buffer - n, ",%.3f,%.3f,%d\n", r.wakeup_latency_us, r.compute_us,
                 r.measurement_age_cycles);
-  samples_ << buffer;
+  if (samples_.failed()) {
+    ++rows_lost_after_failure_;
+    return;
+  }
+  batch_ += buffer;
+  ++batch_rows_;
+}
+
+void RunRecorder::flush_rows() {
+  if (batch_rows_ == 0) return;
+  if (samples_.append(batch_)) {
+    written_.fetch_add(batch_rows_, std::memory_order_release);
+  } else {
+    health_->report("samples.csv", batch_rows_, "rows", samples_.error_text());
+  }
+  batch_.clear();
+  batch_rows_ = 0;
 }
 
 bool RunRecorder::drain() {
@@ -106,12 +121,8 @@ bool RunRecorder::drain() {
   CycleRecord row;
   while (ring_.try_pop(row)) {
     write_row(row);
-    written_.fetch_add(1, std::memory_order_release);
     any = true;
-    if (++since_flush_ >= flush_rows_) {
-      samples_.flush();
-      since_flush_ = 0;
-    }
+    if (batch_rows_ >= flush_rows_) flush_rows();
   }
   telemetry::EventSample e;
   while (event_ring_.try_pop(e)) {
@@ -126,7 +137,7 @@ void RunRecorder::writer_main() {
     const bool any = drain();
     if (stop_.load(std::memory_order_acquire)) {
       drain();  // what came in after the last look
-      samples_.flush();
+      flush_rows();
       return;
     }
     if (!any) {
@@ -142,9 +153,14 @@ void RunRecorder::finish() {
   stop_.store(true, std::memory_order_release);
   wake_.notify_all();
   if (writer_.joinable()) writer_.join();
-  samples_.close();
+  const bool samples_failed_before = samples_.failed();
+  if (!samples_.finish() && !samples_failed_before) health_->report("samples.csv", 0, "rows", samples_.error_text());
+  if (rows_lost_after_failure_ > 0) health_->report("samples.csv", rows_lost_after_failure_, "rows", "");
   const std::lock_guard lock(events_mutex_);
-  events_.close();
+  events_open_ = false;
+  const bool events_failed_before = events_.failed();
+  if (!events_.finish() && !events_failed_before) health_->report("events.log", 0, "lines", events_.error_text());
+  if (events_lost_ > 1) health_->report("events.log", events_lost_ - 1, "lines", "");
 }
 
 }  // namespace legbench::bench

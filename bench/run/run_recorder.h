@@ -7,6 +7,9 @@
 // record() and record_event() never block, never allocate; a full ring drops the row and counts it
 // (lost(): an acceptance check). A writer thread of its own drains the rings, writes the files and
 // hands each event to on_event (for the log: spdlog is not for the loop). event() is for slow threads.
+// Writes go through AppendFile (append_file.h): a write that fails (a full disk, a size limit) is
+// reported to the run's RecordingHealth with what it lost, the file keeps its whole lines only and
+// takes no more rows; the rows that follow are counted as lost, not written after a gap.
 
 #include <array>
 #include <atomic>
@@ -14,12 +17,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <fstream>
 #include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
 
+#include "bench/run/append_file.h"
+#include "bench/run/recording_health.h"
 #include "bench/run/run_phase.h"
 #include "bench/telemetry/spsc_ring.h"
 #include "bench/telemetry/telemetry_sample.h"
@@ -62,10 +66,11 @@ class RunRecorder {
  public:
   // Creates (truncates) dir/samples.csv and dir/events.log and starts the writer; std::runtime_error
   // naming the file if one cannot be opened.
-  // on_event runs on the writer thread for every event (from the loop or event()).
+  // on_event runs on the writer thread for every event (from the loop or event()). Write failures go to
+  // `health` (none: one of the recorder's own, health()).
   using EventCallback = std::function<void(const telemetry::EventSample&)>;
   explicit RunRecorder(const std::filesystem::path& dir, std::size_t capacity = 16384, std::size_t flush_rows = 500,
-                       EventCallback on_event = {});
+                       EventCallback on_event = {}, RecordingHealth* health = nullptr);
   ~RunRecorder();  // finish()
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
@@ -78,7 +83,12 @@ class RunRecorder {
   // Drains the ring, flushes and closes both files, stops the writer. Idempotent.
   void finish();
 
+  // Rows on disk in samples.csv (a row handed over is on disk once its batch is written).
   std::uint64_t rows_written() const { return written_.load(std::memory_order_acquire); }
+  // Any file of the run's recording failed to take a write (this recorder's, or another writer sharing
+  // the health, such as the bus log): one atomic load, for the loop.
+  bool recording_failed() const noexcept { return health_->failed(); }
+  const RecordingHealth& health() const { return *health_; }
   std::uint64_t lost() const { return ring_.overflow_count() + event_ring_.overflow_count(); }
   const std::filesystem::path& samples_path() const { return samples_path_; }
   const std::filesystem::path& events_path() const { return events_path_; }
@@ -86,18 +96,25 @@ class RunRecorder {
  private:
   void writer_main();
   void write_row(const CycleRecord& row);
+  void flush_rows();
   void write_event(const telemetry::EventSample& event);
   bool drain();  // true when anything was written
 
+  RecordingHealth own_health_;
+  RecordingHealth* health_;
   std::filesystem::path samples_path_;
   std::filesystem::path events_path_;
-  std::ofstream samples_;
-  std::ofstream events_;
+  AppendFile samples_;
+  AppendFile events_;
+  std::string batch_;              // rows formatted, not yet written
+  std::size_t batch_rows_ = 0;
+  std::uint64_t rows_lost_after_failure_ = 0;  // reported at finish()
+  std::uint64_t events_lost_ = 0;             // reported at finish()
+  bool events_open_ = true;
   std::mutex events_mutex_;
   telemetry::SpscRing<CycleRecord> ring_;
   telemetry::SpscRing<telemetry::EventSample> event_ring_;
   EventCallback on_event_;
-  std::size_t since_flush_ = 0;
   std::size_t flush_rows_;
   std::atomic<std::uint64_t> written_{0};
   std::atomic<bool> stop_{false};

@@ -1,7 +1,11 @@
 #include "bench/run/run_report.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <stdexcept>
 
 #include <Eigen/Core>
@@ -14,13 +18,6 @@ namespace {
 
 nlohmann::json latency_json(const LatencyFigures& f) {
   return {{"p50_us", f.p50_us}, {"p99_us", f.p99_us}, {"p999_us", f.p999_us}, {"max_us", f.max_us}};
-}
-
-void write_file(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": cannot write the run report");
 }
 
 std::string fixed(double value, int decimals) {
@@ -54,6 +51,34 @@ nlohmann::json bench_json(const config::BenchConfig& b) {
 }
 
 }  // namespace
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  const auto fail = [&](const char* what, int error) {
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(path.string() + ": cannot write the run report (" + what + ": " + std::strerror(error) + ")");
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("create", errno);
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      fail("write", error);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  // A rename before the data are on disk may leave an empty file after a crash: sync first.
+  if (::fsync(fd) != 0) {
+    const int error = errno;
+    ::close(fd);
+    fail("fsync", error);
+  }
+  if (::close(fd) != 0) fail("close", errno);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename", errno);
+}
 
 std::vector<std::pair<std::string, std::string>> run_versions() {
   return {{"legbench", LEGBENCH_VERSION},
@@ -93,6 +118,11 @@ std::string summary_text(const RunSummary& s) {
   text += "  overruns: " + std::to_string(s.overruns) + "\n";
   text += "  telemetry: " + std::to_string(s.telemetry_samples) + " samples, " + std::to_string(s.telemetry_overflows) +
           " lost; recording: " + std::to_string(s.recorded_rows) + " rows, " + std::to_string(s.recording_lost) + " lost\n";
+  for (const RecordingLoss& l : s.recording_losses) {
+    text += "  NOT RECORDED: " + l.file + ": " +
+            (l.unit == "file" ? std::string("not written") : std::to_string(l.lost) + " " + l.unit + " lost") +
+            (l.reason.empty() ? "" : " (" + l.reason + ")") + "\n";
+  }
   text += "  bus: " + std::to_string(s.frames_sent) + " frames sent, " + std::to_string(s.frames_received) +
           " received, " + std::to_string(s.tpdos_missed) + " TPDOs missed\n";
   for (const std::string& w : s.realtime_warnings) text += "  warning: " + w + "\n";
@@ -137,6 +167,13 @@ std::string report_markdown(const RunSummary& s) {
         std::to_string(s.telemetry_overflows) + " lost; recording " + std::to_string(s.recorded_rows) + " rows, " +
         std::to_string(s.recording_lost) + " lost; bus " + std::to_string(s.frames_sent) + " frames sent, " +
         std::to_string(s.frames_received) + " received, " + std::to_string(s.tpdos_missed) + " TPDOs missed.\n";
+  if (!s.recording_losses.empty()) {
+    md += "\n**The recording is incomplete:**\n\n| file | lost | reason |\n|---|---:|---|\n";
+    for (const RecordingLoss& l : s.recording_losses) {
+      md += "| " + l.file + " | " + (l.unit == "file" ? std::string("the file") : std::to_string(l.lost) + " " + l.unit) + " | " +
+            l.reason + " |\n";
+    }
+  }
   for (const std::string& w : s.realtime_warnings) md += "\n> warning: " + w + "\n";
   if (!s.notable_events.empty()) {
     md += "\n## Events\n\n```\n";
@@ -151,7 +188,7 @@ std::string report_markdown(const RunSummary& s) {
   return md;
 }
 
-void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
+void write_summary_json(const std::filesystem::path& dir, const RunSummary& s) {
   nlohmann::json checks = nlohmann::json::array();
   for (const AcceptanceCheck& c : s.verdict.checks) {
     checks.push_back({{"name", c.name}, {"measured", c.measured}, {"limit", c.limit}, {"unit", c.unit}, {"passed", c.passed}});
@@ -164,6 +201,10 @@ void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
   for (const RunFigure& f : s.figures) figures.push_back({{"file", f.file}, {"title", f.title}});
   nlohmann::json versions = nlohmann::json::object();
   for (const auto& [name, version] : run_versions()) versions[name] = version;
+  nlohmann::json losses = nlohmann::json::array();
+  for (const RecordingLoss& l : s.recording_losses) {
+    losses.push_back({{"file", l.file}, {"lost", l.lost}, {"unit", l.unit}, {"reason", l.reason}});
+  }
   const nlohmann::json report = {
       {"run_id", s.run_id},
       {"scenario", {{"name", s.scenario}, {"source", s.scenario_source}}},
@@ -186,7 +227,7 @@ void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
         {"compute_time", latency_json(s.compute_time)},
         {"overruns", s.overruns}}},
       {"telemetry", {{"samples", s.telemetry_samples}, {"overflows", s.telemetry_overflows}}},
-      {"recording", {{"rows", s.recorded_rows}, {"lost", s.recording_lost}}},
+      {"recording", {{"rows", s.recorded_rows}, {"lost", s.recording_lost}, {"losses", losses}}},
       {"files", s.files},
       {"figures", figures},
       {"versions", versions},
@@ -195,8 +236,16 @@ void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
       {"realtime_warnings", s.realtime_warnings},
       {"events", s.notable_events},
   };
-  write_file(dir / "summary.json", report.dump(2) + "\n");
-  write_file(dir / "report.md", report_markdown(s));
+  write_file_atomically(dir / "summary.json", report.dump(2) + "\n");
+}
+
+void write_report_markdown(const std::filesystem::path& dir, const RunSummary& s) {
+  write_file_atomically(dir / "report.md", report_markdown(s));
+}
+
+void write_run_report(const std::filesystem::path& dir, const RunSummary& s) {
+  write_summary_json(dir, s);
+  write_report_markdown(dir, s);
 }
 
 }  // namespace legbench::bench

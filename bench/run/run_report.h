@@ -16,6 +16,7 @@
 #include "bench/loop/cycle_stats.h"
 #include "bench/config/bench_config.h"
 #include "bench/run/acceptance.h"
+#include "bench/run/recording_health.h"
 #include "bench/run/run_figures.h"
 #include "bench/run/run_phase.h"
 
@@ -49,6 +50,7 @@ struct RunSummary {
   std::uint64_t telemetry_overflows = 0;
   std::uint64_t recorded_rows = 0;
   std::uint64_t recording_lost = 0;
+  std::vector<RecordingLoss> recording_losses;  // what each file could not record (recording_health.h)
   std::uint64_t frames_sent = 0;
   std::uint64_t frames_received = 0;
   std::uint64_t tpdos_missed = 0;
@@ -63,8 +65,14 @@ struct RunSummary {
 // The versions a run was made with: legbench and the libraries that shape its numbers.
 std::vector<std::pair<std::string, std::string>> run_versions();
 
-// summary.json and report.md in dir; std::runtime_error naming the file when one cannot be written.
+// summary.json and report.md in dir, each whole or not at all (a temporary file, fsync, rename: never
+// a 0-byte or cut summary.json); std::runtime_error naming the file and the reason when one cannot be
+// written (the other may be written).
 void write_run_report(const std::filesystem::path& dir, const RunSummary& summary);
+void write_summary_json(const std::filesystem::path& dir, const RunSummary& summary);
+void write_report_markdown(const std::filesystem::path& dir, const RunSummary& summary);
+// `text` into `path` through path.tmp, synced and renamed; the temporary file is removed on failure.
+void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 // The terminal's summary: verdict, checks, phases, loop, events.
 std::string summary_text(const RunSummary& summary);
 std::string report_markdown(const RunSummary& summary);

@@ -25,6 +25,7 @@ std::string_view to_string(StopReason reason) {
     case StopReason::hard_limit: return "hard_limit";
     case StopReason::following_error: return "following_error";
     case StopReason::soft_limit: return "soft_limit";
+    case StopReason::recording_failed: return "recording_failed";
     case StopReason::bus_error_passive: return "bus_error_passive";
     case StopReason::loop_overruns: return "loop_overruns";
   }
@@ -82,6 +83,7 @@ Finding supervise(const SupervisorLimits& limits, const CycleObservation& o) noe
       return {StopReason::soft_limit, j, 0, o.target_rad[j], o.target_rad[j] < soft.min_rad ? soft.min_rad : soft.max_rad};
     }
   }
+  if (o.recording_failed) return {StopReason::recording_failed};
   if (o.bus == BusCondition::error_passive) return {StopReason::bus_error_passive};
   if (o.overruns_in_a_row >= limits.overruns_in_a_row) {
     return {StopReason::loop_overruns, -1, 0, static_cast<double>(o.overruns_in_a_row),
@@ -118,6 +120,7 @@ std::string describe(const Finding& f) {
       return joint + " following error " + number_text(f.value) + " rad exceeds " + number_text(f.limit) + " rad";
     case StopReason::soft_limit:
       return joint + " target " + number_text(f.value) + " rad is beyond its soft limit " + number_text(f.limit) + " rad";
+    case StopReason::recording_failed: return "a file of the run's recording could not be written";
     case StopReason::bus_error_passive: return "the CAN controller is error-passive";
     case StopReason::loop_overruns:
       return number_text(f.value) + " loop overruns in a row (limit " + number_text(f.limit) + ")";

@@ -14,6 +14,8 @@
 //   hard_limit         a joint's measured angle is outside its hard range
 //   following_error    |target - actual| above the stop limit (while tracking)
 //   soft_limit         a commanded target is outside the soft range (never command it)
+//   recording_failed   a file of the run's recording could not be written (a full disk, a size limit):
+//                      a bench that cannot record what it does must not go on moving the leg
 //   bus_error_passive  the controller is error-passive (the bus is failing: stop while it still works)
 //   loop_overruns      overruns_in_a_row consecutive cycles overran their period
 // No allocation; noexcept.
@@ -38,6 +40,7 @@ enum class StopReason : std::uint8_t {
   hard_limit,
   following_error,
   soft_limit,
+  recording_failed,
   bus_error_passive,
   loop_overruns,
 };
@@ -64,6 +67,7 @@ struct CycleObservation {
   BusCondition bus = BusCondition::error_active;
   int overruns_in_a_row = 0;
   bool stop_requested = false;
+  bool recording_failed = false;  // RecordingHealth::failed()
 };
 
 struct JointRange {

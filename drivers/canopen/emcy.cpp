@@ -21,6 +21,7 @@ constexpr CodeName kCodeNames[] = {
     {emcy_code::kContinuousOverCurrent, "continuous over-current"},
     {emcy_code::kDcLinkOverVoltage, "DC link over-voltage"},
     {emcy_code::kDcLinkUnderVoltage, "DC link under-voltage"},
+    {emcy_code::kPositionSensor, "position sensor error"},
     {emcy_code::kExcessTemperatureDevice, "excess temperature device"},
     {emcy_code::kCanOverrun, "CAN overrun (objects lost)"},
     {emcy_code::kCanErrorPassive, "CAN in error passive mode"},

@@ -41,6 +41,7 @@ inline constexpr std::uint16_t kContinuousOverCurrent = 0x2310;  // CiA 402; Max
 inline constexpr std::uint16_t kDcLinkOverVoltage = 0x3210;
 inline constexpr std::uint16_t kDcLinkUnderVoltage = 0x3220;
 inline constexpr std::uint16_t kExcessTemperatureDevice = 0x4210;
+inline constexpr std::uint16_t kPositionSensor = 0x7320;  // CiA 402: position sensor error
 inline constexpr std::uint16_t kCanOverrun = 0x8110;            // objects lost
 inline constexpr std::uint16_t kCanErrorPassive = 0x8120;       // Maxon EPOS4: CAN passive mode error
 inline constexpr std::uint16_t kLifeGuardOrHeartbeat = 0x8130;  // life guard error or heartbeat error

@@ -81,7 +81,10 @@ struct AxisFaults {
   bool following_error = false;
   bool over_current = false;
   bool over_temperature = false;
-  bool any() const { return following_error || over_current || over_temperature; }
+  // No valid position to read: in the emulator, the plant's state stopped being finite (the physics
+  // failed, drive_set_physics.h), so the drives trip as on a broken encoder instead of the process aborting.
+  bool position_sensor = false;
+  bool any() const { return following_error || over_current || over_temperature || position_sensor; }
   friend bool operator==(const AxisFaults&, const AxisFaults&) = default;
 };
 

@@ -1,5 +1,8 @@
 #include "drivers/emulator/drive_set_physics.h"
 
+#include <exception>
+#include <string>
+
 #include "plant/newton_euler.h"
 
 namespace legbench::emulator {
@@ -59,6 +62,7 @@ JointSample DriveSetPhysics::sample(const plant::PlantState& state, int joint) {
 
 void DriveSetPhysics::reset(const plant::JointVector& q, const plant::JointVector& qd, double t0_s) {
   simulation_.reset(q, qd, t0_s);
+  divergence_.clear();
   const plant::PlantState& state = simulation_.state();
   for (int i = 0; i < kAxisCount; ++i) {
     axes_[i].reset(sample(state, i));
@@ -88,10 +92,16 @@ void DriveSetPhysics::update_holding_brakes(const AxisCommands& commands) {
   }
 }
 
+namespace {
+
+bool finite(const plant::PlantState& state) { return state.q.allFinite() && state.qd.allFinite(); }
+
+}  // namespace
+
 const AxisFeedbacks& DriveSetPhysics::step(const AxisCommands& commands) {
   for (int i = 0; i < kAxisCount; ++i) axes_[i].begin_period(commands[i]);
   update_holding_brakes(commands);
-  for (int s = 0; s < ticks_.plant_steps_per_period; ++s) {
+  for (int s = 0; s < ticks_.plant_steps_per_period && divergence_.empty(); ++s) {
     const plant::PlantState& state = simulation_.state();
     for (int i = 0; i < kAxisCount; ++i) {
       torques_[i] = axes_[i].advance(sample(state, i));
@@ -102,10 +112,21 @@ const AxisFeedbacks& DriveSetPhysics::step(const AxisCommands& commands) {
         }
       }
     }
-    simulation_.step(torques_);
+    last_finite_ = state;
+    // Simbody throws on a state it cannot realize (a NaN in the mass matrix): an emulated drive must
+    // trip on that as on a broken sensor, never take the process down.
+    try {
+      simulation_.step(torques_);
+      if (!finite(simulation_.state())) divergence_ = "the plant's state is no longer finite";
+    } catch (const std::exception& error) {
+      divergence_ = std::string("the plant's simulation failed: ") + error.what();
+    }
   }
-  const plant::PlantState& state = simulation_.state();
-  for (int i = 0; i < kAxisCount; ++i) feedback_[i] = axes_[i].end_period(sample(state, i));
+  const plant::PlantState& state = divergence_.empty() ? simulation_.state() : last_finite_;
+  for (int i = 0; i < kAxisCount; ++i) {
+    feedback_[i] = axes_[i].end_period(sample(state, i));
+    if (!divergence_.empty()) feedback_[i].faults.position_sensor = true;
+  }
   return feedback_;
 }
 

@@ -34,6 +34,7 @@
 
 #include <array>
 #include <optional>
+#include <string>
 
 #include "drivers/emulator/drive_axis.h"
 #include "plant/drive_parameters.h"
@@ -101,6 +102,11 @@ class DriveSetPhysics {
   bool holding_brake_closed(int index) const { return holding_[index].has_value(); }
 
   const AxisFeedbacks& feedback() const { return feedback_; }
+  // The plant failed (Simbody threw, or its state stopped being finite, e.g. a ground far above the
+  // foot): from then on the plant no longer moves, the feedback holds its last finite state and every
+  // axis reports AxisFaults::position_sensor, so the drives trip and the master stops safely. Empty: it
+  // did not; else what failed.
+  const std::string& divergence() const { return divergence_; }
   const plant::PlantState& plant_state() const { return simulation_.state(); }
   // The torques applied in the latest plant step (mean over its current-loop ticks).
   const plant::JointVector& joint_torques_Nm() const { return torques_; }
@@ -118,6 +124,8 @@ class DriveSetPhysics {
   TickCounts ticks_;
   plant::LegModel model_;
   plant::LegSimulation simulation_;
+  plant::PlantState last_finite_{};  // the plant's state before the step that failed
+  std::string divergence_;
   std::array<DriveAxis, kAxisCount> axes_;
   AxisFeedbacks feedback_{};
   plant::JointVector torques_ = plant::JointVector::Zero();

@@ -29,6 +29,7 @@ std::string_view to_string(DriveFault fault) {
     case DriveFault::heartbeat: return "heartbeat error";
     case DriveFault::rpdo_timeout: return "RPDO timeout";
     case DriveFault::bus_off: return "CAN bus-off";
+    case DriveFault::position_sensor: return "position sensor error";
   }
   return "fault";
 }
@@ -41,6 +42,7 @@ std::uint16_t emcy_code(DriveFault fault) {
     case DriveFault::heartbeat: return canopen::emcy_code::kLifeGuardOrHeartbeat;
     case DriveFault::rpdo_timeout: return canopen::emcy_code::kRpdoTimeout;
     case DriveFault::bus_off: return canopen::emcy_code::kCanBusOff;
+    case DriveFault::position_sensor: return canopen::emcy_code::kPositionSensor;
   }
   return canopen::emcy_code::kGenericError;
 }
@@ -53,6 +55,7 @@ std::uint8_t error_register_bit(DriveFault fault) {
     case DriveFault::heartbeat:
     case DriveFault::rpdo_timeout:
     case DriveFault::bus_off: return canopen::kErrorRegisterCommunication;
+    case DriveFault::position_sensor: return canopen::kErrorRegisterDeviceProfile;
   }
   return 0;
 }
@@ -663,6 +666,7 @@ void EmulatedDrive::sync_end(const AxisFeedback& feedback, nanoseconds now, Fram
   if (f.following_error && !reported_axis_faults_.following_error) raise(DriveFault::following_error);
   if (f.over_current && !reported_axis_faults_.over_current) raise(DriveFault::over_current);
   if (f.over_temperature && !reported_axis_faults_.over_temperature) raise(DriveFault::over_temperature);
+  if (f.position_sensor && !reported_axis_faults_.position_sensor) raise(DriveFault::position_sensor);
   reported_axis_faults_ = f;
   evaluate_fsa();
   if (nmt_ == NmtState::operational && on_bus()) {
@@ -803,6 +807,7 @@ void EmulatedDrive::raise(DriveFault fault) {
   if (fault == DriveFault::following_error) reported_axis_faults_.following_error = true;
   if (fault == DriveFault::over_current) reported_axis_faults_.over_current = true;
   if (fault == DriveFault::over_temperature) reported_axis_faults_.over_temperature = true;
+  if (fault == DriveFault::position_sensor) reported_axis_faults_.position_sensor = true;
   if (was_active) return;
   std::uint8_t reg = canopen::kErrorRegisterGeneric;
   for (std::size_t k = 0; k < kDriveFaultCount; ++k) {

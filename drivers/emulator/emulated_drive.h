@@ -109,8 +109,16 @@ inline constexpr unsigned kPdoCount = 4;                    // RPDO1-4, TPDO1-4
 inline constexpr std::uint16_t kMaxTorqueUnlimited = 0xFFFF;
 
 // The causes of a fault, as the drive tracks them.
-enum class DriveFault : std::uint8_t { following_error, over_current, over_temperature, heartbeat, rpdo_timeout, bus_off };
-inline constexpr std::size_t kDriveFaultCount = 6;
+enum class DriveFault : std::uint8_t {
+  following_error,
+  over_current,
+  over_temperature,
+  heartbeat,
+  rpdo_timeout,
+  bus_off,
+  position_sensor,
+};
+inline constexpr std::size_t kDriveFaultCount = 7;
 std::string_view to_string(DriveFault fault);
 std::uint16_t emcy_code(DriveFault fault);
 std::uint8_t error_register_bit(DriveFault fault);

@@ -440,14 +440,9 @@ TEST_F(RunBadInput, ABusLoadOverBudgetIsRefusedWithTheCalculatorsExplanation) {
   EXPECT_EQ(result.exit_code, 2) << result.err;
   EXPECT_NE(result.err.find("bus load"), std::string::npos) << result.err;
   EXPECT_TRUE(std::regex_search(result.err, std::regex(R"([0-9]+(\.[0-9]+)? ?%)"))) << "no percent figure in\n" << result.err;
-  // The check runs in the configure phase, after the run folder is made: the folder is then a whole one
-  // whose report says why the bench refused (checked), not a half-written one.
-  expect_no_half_written_folder(out());
-  for (const fs::path& folder : run_folders(out())) {
-    const std::optional<nlohmann::json> report = read_report(folder);
-    if (!report) continue;
-    EXPECT_EQ((*report)["stop"]["reason"], "setup") << report->dump(2);
-  }
+  // The check runs in the configure phase, after the run folder is made; a run refused before any drive
+  // was enabled moved nothing, and its folder goes (README: a refused run leaves none).
+  EXPECT_TRUE(run_folders(out()).empty());
 }
 
 TEST_F(RunBadInput, AVirtualBusThatIsNotThereIsNamed) {

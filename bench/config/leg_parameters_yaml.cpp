@@ -98,6 +98,13 @@ void apply_contact(const std::string& file, const YAML::Node& node, const std::s
   if (map.has("static_friction")) c.static_friction = scalar(map, "static_friction", Sign::non_negative);
   if (map.has("dynamic_friction")) c.dynamic_friction = scalar(map, "dynamic_friction", Sign::non_negative);
   if (map.has("viscous_friction_s_per_m")) c.viscous_friction_s_per_m = scalar(map, "viscous_friction_s_per_m", Sign::non_negative);
+  // Friction coefficients of real soles are below 2; a stiff ground above 1e9 N/m^1.5 or a friction of
+  // 1e12 is a plant the solver cannot step at 2 kHz (it ends in NaN), not a floor.
+  for (const char* key : {"static_friction", "dynamic_friction"}) {
+    if (map.has(key) && map.number(key) > 5.0) map.fail(key, "must be at most 5 (got " + number_text(map.number(key)) + ")");
+  }
+  if (c.viscous_friction_s_per_m > 100.0) map.fail("viscous_friction_s_per_m", "must be at most 100 s/m");
+  if (c.stiffness_N_per_m1_5 > 1e9) map.fail("stiffness_N_per_m1_5", "must be at most 1e9 N/m^1.5");
   if (map.has("transition_velocity_mps")) c.transition_velocity_mps = scalar(map, "transition_velocity_mps", Sign::positive);
   if (c.dynamic_friction > c.static_friction) {
     const char* key = map.has("dynamic_friction") ? "dynamic_friction" : "static_friction";
@@ -143,7 +150,12 @@ LegParameterOverrides apply_leg_parameters(const std::string& file, const YAML::
   if (map.has("friction_velocity_scale_radps")) {
     p.friction_velocity_scale_radps = scalar(map, "friction_velocity_scale_radps", Sign::positive);
   }
-  if (map.has("gravity_mps2")) p.gravity_mps2 = scalar(map, "gravity_mps2", Sign::non_negative);
+  if (map.has("gravity_mps2")) {
+    // 0 (a bench on its side) to 5 g: beyond that no prosthesis is tested, and the plant's solver is not
+    // made for it (1e10 m/s^2 ends in a NaN inertia matrix).
+    p.gravity_mps2 = scalar(map, "gravity_mps2", Sign::non_negative);
+    if (p.gravity_mps2 > 50.0) map.fail("gravity_mps2", "must be at most 50 m/s^2 (got " + number_text(p.gravity_mps2) + ")");
+  }
   if (map.has("reflected_inertia") && map.has("reflected_inertia_kgm2")) {
     fail_at(file, map.key_mark("reflected_inertia_kgm2"), map.path("reflected_inertia_kgm2"),
             "give either reflected_inertia (from drives.yaml) or reflected_inertia_kgm2, not both");

@@ -216,9 +216,15 @@ ContactScenario parse_contact(const std::string& file, const YAML::Node& node) {
   const YamlMap contact(file, node, "contact", {"ground_y_m", "treadmill_speed_mps"});
   ContactScenario out;
   out.ground_y_m = contact.number("ground_y_m");
+  // World y = 0 is the hip's height; the leg reaches 0.87 m below it to the ankle (thigh + shank). A
+  // ground above -0.5 m would stand inside any leg the bench carries, and one more than 3 m down is no
+  // ground at all (the plant would be asked for a contact that never comes, or one it cannot solve).
+  if (!(out.ground_y_m >= -3.0 && out.ground_y_m <= -0.5)) {
+    contact.fail("ground_y_m", "must be from -3 to -0.5 m, below the hip (got " + number_text(out.ground_y_m) + ")");
+  }
   if (const auto speed = contact.optional_number("treadmill_speed_mps")) {
-    if (*speed < 0.0) {
-      contact.fail("treadmill_speed_mps", "must be >= 0 (the belt moves backward, world -X, at this speed)");
+    if (!(*speed >= 0.0 && *speed <= 10.0)) {
+      contact.fail("treadmill_speed_mps", "must be from 0 to 10 m/s (the belt moves backward, world -X, at this speed)");
     }
     out.treadmill_speed_mps = *speed;
   }

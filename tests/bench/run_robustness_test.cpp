@@ -199,3 +199,57 @@ TEST_F(RunRobustness, AKilledEmbeddedDaemonsSocketsAreGoneAfterTheNextRun) {
 }
 
 }  // namespace
+
+namespace {
+
+// Numbers that would make a run that never ends or a plant that blows up are refused at load, with the
+// file, line, column and key (exit 2), and no folder.
+struct OutOfRange {
+  const char* name;
+  const char* flag;  // --config or --plant
+  const char* file_text;
+  const char* key;
+};
+
+class RunRefusesOutOfRange : public ::testing::TestWithParam<OutOfRange> {
+ protected:
+  legbench::test::TestDirectory dir_{"legbench_range_"};
+};
+
+TEST_P(RunRefusesOutOfRange, AtLoadWithFileLineAndKey) {
+  const OutOfRange& c = GetParam();
+  const std::string file = dir_.write("input.yaml", c.file_text);
+  const fs::path out = dir_.dir() / "out";
+  const CliRun run = legbench::test::run_legbench(std::string("run ") + kScenario + " --lockstep --cycles 1 --no-dds --quiet " + c.flag +
+                                                      " " + shell_quote(file) + " --out " + shell_quote(out.string()),
+                                                  dir_.dir());
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find(file + ":2:"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find(c.key), std::string::npos) << run.err;
+  EXPECT_TRUE(run_folders(out).empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Inputs, RunRefusesOutOfRange,
+    ::testing::Values(OutOfRange{"ramp_that_never_ends", "--config", "limits:\n  ramp_speed_deg_per_s: 1e-300\n", "limits.ramp_speed_deg_per_s"},
+                      OutOfRange{"tiny_hard_margin", "--config", "limits:\n  hard_margin_deg: 1e-300\n", "limits.hard_margin_deg"},
+                      OutOfRange{"huge_gravity", "--plant", "parameters:\n  gravity_mps2: 1e10\n", "parameters.gravity_mps2"},
+                      OutOfRange{"huge_friction", "--plant", "parameters:\n  contact: {static_friction: 1e12, dynamic_friction: 1e12}\n",
+                                 "parameters.contact.static_friction"}),
+    [](const ::testing::TestParamInfo<OutOfRange>& info) { return std::string(info.param.name); });
+
+TEST(RunRefusesAGround, AboveTheFootAtLoad) {
+  legbench::test::TestDirectory dir("legbench_ground_");
+  std::string text = read_file(fs::path(LEGBENCH_SOURCE_DIR) / kScenario);
+  const std::size_t at = text.find("ground_y_m: -0.946");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 18, "ground_y_m: -0.2");
+  const std::string file = dir.write("ground.yaml", text);
+  const CliRun run = legbench::test::run_legbench("run " + shell_quote(file) + " --lockstep --cycles 1 --no-dds --quiet --out " +
+                                                      shell_quote((dir.dir() / "out").string()),
+                                                  dir.dir());
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("contact.ground_y_m"), std::string::npos) << run.err;
+}
+
+}  // namespace

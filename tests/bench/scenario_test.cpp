@@ -205,7 +205,7 @@ TEST(ScenarioErrors, ContactAndParameterRanges) {
   TempFiles files;
   const std::string a = files.write("a.yaml", kJoints + "contact:\n  ground_y_m: -0.95\n  treadmill_speed_mps: -1\n");
   EXPECT_EQ(load_error(a),
-            a + ":9:24: contact.treadmill_speed_mps: must be >= 0 (the belt moves backward, world -X, at this speed)");
+            a + ":9:24: contact.treadmill_speed_mps: must be from 0 to 10 m/s (the belt moves backward, world -X, at this speed)");
   const std::string b = files.write("b.yaml", kJoints + "contact: {treadmill_speed_mps: 1}\n");
   EXPECT_EQ(load_error(b), b + ":7:10: contact.ground_y_m: missing required key");
   const std::string c = files.write(

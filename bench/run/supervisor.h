@@ -20,6 +20,8 @@
 //   hard_limit         a joint's measured angle is outside its hard range
 //   following_error    |target - actual| above the stop limit (while tracking)
 //   soft_limit         a commanded target is outside the soft range (never command it)
+//   recording_failed   a file of the run's recording could not be written (a full disk, a size limit):
+//                      a bench that cannot record what it does must not go on moving the leg
 //   bus_error_passive  the controller is error-passive (the bus is failing: stop while it still works)
 //   loop_overruns      overruns_in_a_row consecutive cycles overran their period
 // No allocation; noexcept.
@@ -45,6 +47,7 @@ enum class StopReason : std::uint8_t {
   hard_limit,
   following_error,
   soft_limit,
+  recording_failed,
   bus_error_passive,
   loop_overruns,
   // Appended, so that the codes above keep their values in the Event topic.
@@ -95,6 +98,7 @@ struct CycleObservation {
   bool stop_requested = false;
   std::optional<ForeignMasterFrame> foreign_master{};
   std::uint8_t duplicate_master_node = 0;  // a heartbeat with this daemon's own node-id (0: none)
+  bool recording_failed = false;  // RecordingHealth::failed()
 };
 
 struct JointRange {

@@ -157,10 +157,19 @@ struct CanopenMaster::Node {
   bool heartbeat_period_known = false;  // 1017h written: the node's producer time is ours
   std::optional<std::chrono::nanoseconds> last_heartbeat_at{};
   std::optional<NmtState> last_heartbeat_state{};
-  unsigned tpdo1_this_period = 0;
-  bool tpdo1_may_repeat = false;  // the last period's TPDO1 was late: two may come in this one
+  // SYNCs sent while TPDO1 was expected that no TPDO1 has answered yet (at most
+  // kMaxUnansweredSyncs). A drive answers each SYNC once, late or not; a TPDO1 when none is owed is a
+  // second sender's. Counting the answers, not TPDO1s per period, keeps late answers (a stalled host)
+  // from looking like a duplicate.
+  unsigned tpdo1_unanswered_syncs = 0;
   bool reported_duplicate = false;
 };
+
+namespace {
+// Answers a drive may owe before older SYNCs are taken as lost (a lost TPDO1 is the supervisor's:
+// missing_tpdo_cycles): 128 ms at 2 ms, far beyond any stall a run survives.
+constexpr unsigned kMaxUnansweredSyncs = 64;
+}  // namespace
 
 CanopenMaster::CanopenMaster(can::Bus& bus, BusClock& clock, MasterConfig config)
     : bus_(bus),
@@ -604,8 +613,10 @@ void CanopenMaster::handle_tpdo(Node& node, unsigned number, const CanFrame& fra
     return;
   }
   if (number == kTpdo1 && node.status.pdos_expected) {
-    // One TPDO1 per SYNC: a second in one period, when the last one came in time, is another node's.
-    if (++node.tpdo1_this_period > 1 && !node.tpdo1_may_repeat && !node.reported_duplicate) {
+    // One TPDO1 per SYNC: one more than the SYNCs sent is another node's.
+    if (node.tpdo1_unanswered_syncs > 0) {
+      --node.tpdo1_unanswered_syncs;
+    } else if (!node.reported_duplicate) {
       node.reported_duplicate = true;
       report(EventKind::duplicate_node, id, frame.id(),
              "two TPDO1 (0x%03X) after one SYNC: duplicate node id %u on the bus", static_cast<unsigned>(frame.id()),
@@ -749,9 +760,10 @@ void CanopenMaster::send_sync() {
   ++stats_.syncs;
   clock_.on_sync(config_.sync_period);
   for (auto& node : nodes_) {
-    node->tpdo1_may_repeat = node->tpdo1_this_period == 0 || node->status.missing || node->reported_missing_tpdo;
-    node->tpdo1_this_period = 0;
     if (!node->status.pdos_expected) continue;
+    if (!node->config.pdos.tpdo1.empty()) {
+      node->tpdo1_unanswered_syncs = std::min(node->tpdo1_unanswered_syncs + 1, kMaxUnansweredSyncs);
+    }
     node->tpdo1_owed = !node->config.pdos.tpdo1.empty();
     node->tpdo2_owed = !node->config.pdos.tpdo2.empty() && node->tpdo2_phase &&
                        syncs_ % node->config.pdos.tpdo2_every_n == *node->tpdo2_phase;

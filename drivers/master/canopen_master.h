@@ -37,8 +37,9 @@
 // cause by a reset, once the node is configured (unexpected_boot_up); a heartbeat state other than
 // the one it commanded, once a heartbeat has confirmed that one (unexpected_nmt_state); a duplicate
 // node-id (duplicate_node): two heartbeats in one state within half the producer time (1017h as
-// written; the gap's upper bound, so a late service() never makes one), or two TPDO1 after one SYNC
-// when the one before came in time; a TPDO of another length than mapped (tpdo_length, values not
+// written; the gap's upper bound, so a late service() never makes one), or a TPDO1 when every SYNC
+// sent has had its answer (more TPDO1s than SYNCs: late answers, a stalled host, never make one); a
+// TPDO of another length than mapped (tpdo_length, values not
 // taken). EMCYs of unknown nodes and SDO responses nobody asked for are events too. None of these
 // changes what the master sends: the supervisor decides, and its safe stop still needs the RPDOs.
 //

@@ -158,6 +158,16 @@ TEST_F(ForeignTraffic, TwoTpdo1AfterOneSyncAreADuplicateNodeId) {
   EXPECT_EQ(events(EventKind::duplicate_node, 1)[0].code, 0x181u);
 }
 
+// Late answers are not a second node: TPDO1s that come one SYNC late for a while (none after one SYNC,
+// then one, ..., then two after one SYNC as the node catches up) are still one per SYNC. Counting TPDO1s
+// per period took the catching-up period for a duplicate (a real-time run on a loaded host did).
+TEST_F(ForeignTraffic, TpdosThatComeLateAndCatchUpAreNoDuplicate) {
+  bench_.slaves().node(1).late_tpdo1 = 5;
+  cycles(20);
+  EXPECT_TRUE(events(EventKind::duplicate_node).empty()) << bench_.log().dump();
+  EXPECT_EQ(bench_.slaves().node(1).late_tpdo1.load(), 0);  // the late answers were all sent
+}
+
 // The heartbeat is due from the moment 1017h is written, not from the first one heard: a node whose
 // heartbeat never comes is lost too (before, it was never watched).
 TEST(CanopenMasterHeartbeat, ANodeWhoseFirstHeartbeatNeverComesIsLost) {

@@ -6,7 +6,8 @@
 // in increments per cycle); homing method 37 sets it to 30B0h. Time is the SYNC count: heartbeats go
 //
 // Fault injection (thread-safe): inject_fault (EMCY + Fault; persistent or cleared by a reset),
-// silent (the node sends nothing), heartbeat_silent, refuse_mode (6061h keeps the old mode).
+// silent (the node sends nothing), heartbeat_silent, refuse_mode (6061h keeps the old mode), late_tpdo1
+// (TPDO1s one SYNC late).
 // The SYNC path allocates nothing, so that the master's no-allocation test can run with it.
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <utility>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -154,6 +156,9 @@ class TestSlaves {
     std::atomic<bool> silent{false};
     std::atomic<bool> heartbeat_silent{false};
     std::atomic<bool> refuse_mode{false};
+    // The next late_tpdo1 TPDO1s each go out one SYNC late (a host that stalled the node's answers).
+    std::atomic<int> late_tpdo1{0};
+    std::optional<can::CanFrame> held_tpdo1{};
     std::atomic<std::uint32_t> rpdos_received{0};
     std::atomic<std::int32_t> last_target_position{0};
     std::atomic<std::int32_t> last_target_velocity{0};
@@ -343,7 +348,17 @@ class TestSlaves {
     }
     const auto statusword = node.drive.statusword(other);
     const auto tpdo1 = cia402::default_pdos::kTpdo1Mapping.pack({node.position, node.torque, statusword});
-    send(node, can::CanFrame::data(canopen::kCobIdTpdo1Base + node.node.value(), can::IdFormat::standard, tpdo1->span()));
+    const can::CanFrame tpdo1_frame =
+        can::CanFrame::data(canopen::kCobIdTpdo1Base + node.node.value(), can::IdFormat::standard, tpdo1->span());
+    if (node.late_tpdo1 > 0) {
+      // A late answer: held back, it goes out after the next SYNC, before that SYNC's own.
+      --node.late_tpdo1;
+      if (node.held_tpdo1) send(node, *node.held_tpdo1);
+      node.held_tpdo1 = tpdo1_frame;
+    } else {
+      if (node.held_tpdo1) send(node, *std::exchange(node.held_tpdo1, std::nullopt));
+      send(node, tpdo1_frame);
+    }
     if (node.syncs_since_start % cia402::default_pdos::kTpdo2EveryNthSync == 0) {
       const auto tpdo2 = cia402::default_pdos::kTpdo2Mapping.pack(
           {static_cast<std::int64_t>(node.position / 2), static_cast<std::int64_t>(node.syncs_since_start)});

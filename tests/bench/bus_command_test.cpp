@@ -443,7 +443,7 @@ TEST_F(BusCommand, ReplayOfABadLogNamesTheLineAndSendsNothing) {
 TEST_F(BusCommand, ReplayOfAMissingLogIsBadInput) {
   const CliRun replay = run("replay", {"bus", "replay", path("nowhere.log"), "--bus", "virtual:" + socket_path()});
   EXPECT_EQ(replay.exit_code, 2);
-  EXPECT_PRED2(contains, replay.err, "nowhere.log: cannot open the log");
+  EXPECT_PRED2(contains, replay.err, "nowhere.log: cannot open: No such file or directory");
 }
 
 // A paced bus takes frames at 1 Mbit/s; a fast replay of more than its queues and socket buffers

@@ -572,7 +572,7 @@ TEST(DriveData, ErrorsNameFileLineAndKey) {
         << message;
   }
   std::string with_slip = built_in;
-  with_slip.replace(with_slip.find("torque_constant_mNm_per_A: 29.3"), 31, "torque_constant_mNm_per_A: 0.0293");
+  with_slip.replace(with_slip.find("torque_constant_mNm_per_A: 29.3"), 31, "torque_constant_mNm_per_A: 2.93");  // in range, 10 x off
   const std::string b = files.write("b.yaml", with_slip);
   try {
     (void)legbench::config::load_drive_data(b);

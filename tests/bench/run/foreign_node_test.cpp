@@ -138,12 +138,26 @@ class OtherClient {
 struct DaemonRun {
   LoopOutcome outcome;
   std::vector<CanFrame> frames;                // every frame, as the other client heard them
-  std::optional<std::uint64_t> sent_at_sync;   // the SYNC count when the other client sent
+  // The SYNCs the hub had carried when it carried the other client's first frame: in bus order, not
+  // when the other client's listener (which may lag the loop by a few SYNCs on a loaded machine) heard.
+  std::optional<std::uint64_t> sent_at_sync;
   std::string events;                          // events.log
   std::array<std::optional<cia402::State>, plant::kJointCount> final_states{};
 };
 
+// SYNCs before `sent` in bus order, looking from the `heard_at`-th SYNC on (the frame went out after
+// the other client had heard that many).
+std::optional<std::uint64_t> syncs_before(const std::vector<CanFrame>& frames, const CanFrame& sent, std::uint64_t heard_at) {
+  std::uint64_t syncs = 0;
+  for (const CanFrame& f : frames) {
+    if (syncs >= heard_at && can::same_frame(f, sent)) return syncs;
+    if (!f.is_error() && f.id() == canopen::kCobIdSync) ++syncs;
+  }
+  return std::nullopt;
+}
+
 DaemonRun run_daemon(std::vector<CanFrame> to_send, std::vector<emulator::FaultSpec> faults = {}) {
+  const std::optional<CanFrame> first_sent = to_send.empty() ? std::nullopt : std::optional<CanFrame>(to_send.front());
   const config::Scenario scenario =
       config::load_scenario(fs::path(LEGBENCH_SOURCE_DIR) / "scenarios/acceptance_gait.yaml");
   const config::BenchConfig bench = config::default_bench_config();
@@ -176,7 +190,10 @@ DaemonRun run_daemon(std::vector<CanFrame> to_send, std::vector<emulator::FaultS
   other.stop();
   embedded.stop();
   run.frames = other.frames();
-  run.sent_at_sync = other.sent_at_sync();
+  if (const auto heard_at = other.sent_at_sync(); heard_at && first_sent) {
+    // A foreign SYNC cannot be told from the daemon's own in the bus order: the listener's count.
+    run.sent_at_sync = first_sent->id() == canopen::kCobIdSync ? heard_at : syncs_before(run.frames, *first_sent, *heard_at);
+  }
   run.events = test::read_file(dir.dir() / "events.log");
   for (int j = 0; j < plant::kJointCount; ++j) run.final_states[j] = drives[j]->state();
   return run;

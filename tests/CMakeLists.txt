@@ -5,7 +5,7 @@ include(GoogleTest)
 # operator new, pulled into an executable by the tests that use it), per-test directories, and
 # running the built CLI.
 add_library(legbench_test_support STATIC support/allocation_counter.cpp support/test_directory.cpp
-                                         support/run_command.cpp)
+                                         support/run_command.cpp support/legbench_child.cpp)
 target_include_directories(legbench_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legbench_test_support PUBLIC GTest::gtest PRIVATE legbench_warnings)
 target_compile_definitions(legbench_test_support PUBLIC LEGBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

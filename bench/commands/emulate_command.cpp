@@ -1,6 +1,10 @@
-// `legbench emulate`: the three prosthesis drives, emulated (drivers/emulator/drive_emulator.h), on a CAN
-// bus: a virtual hub (its own, with --serve, or one that `legbench bus serve` runs) or SocketCAN. It runs
-// until SIGINT or SIGTERM and logs every NMT and CiA 402 state change, fault and injected fault.
+// `legbench emulate`: an emulated bench (bench/run/emulated_bench.h: the three prosthesis drives on the
+// scenario's plant and the hip robot that follows the daemon's scenario clock, the same parts the daemon's
+// embedded bench is made of) on a CAN bus: a virtual hub (its own, with --serve, or one that `legbench
+// bus serve` runs) or SocketCAN. Node-ids, drive data and SYNC period are the bench file's (--config), as
+// the daemon's. The leg stands in the home pose (all joints 0), where a daemon on any bus but the
+// embedded one homes the drives, as on a real bench. It runs until SIGINT or SIGTERM and logs every NMT
+// and CiA 402 state change, fault and injected fault.
 //
 // Stopping: SIGINT and SIGTERM are blocked before any thread starts and read from a signalfd in the main
 // thread, which only waits for them (and notices a runner that ended because the bus went away); the
@@ -29,8 +33,9 @@
 
 #include "bench/commands/command.h"
 #include "bench/commands/stop_signals.h"
-#include "bench/config/drive_data.h"
+#include "bench/config/bench_config.h"
 #include "bench/config/scenario.h"
+#include "bench/run/emulated_bench.h"
 #include "drivers/can/bus.h"
 #include "drivers/can/bus_error.h"
 #include "drivers/can/bus_url.h"
@@ -42,24 +47,20 @@
 #include "drivers/emulator/drive_emulator.h"
 #include "drivers/emulator/emulator_runner.h"
 #include "drivers/emulator/fault_spec.h"
-#include "plant/hip_motion.h"
-#include "plant/hip_trajectory.h"
 #include "plant/leg_parameters.h"
 
 namespace legbench::commands {
 
 namespace {
 
-using emulator::DriveEmulator;
 using emulator::EmulatorEvent;
-using emulator::EmulatorOptions;
-using emulator::EmulatorRunner;
 
 constexpr std::string_view kVirtualScheme = "virtual:";
 constexpr int kWatchMs = 100;  // how often the main thread looks whether the runner ended by itself
 
 struct EmulateOptions {
   std::string bus;
+  std::string config;
   std::string nodes;
   std::string scenario;
   std::vector<std::string> faults;
@@ -72,9 +73,10 @@ class UsageError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-// "knee=1,ankle_pf=2,ankle_ie=3"; any subset, the rest keep their defaults.
-std::array<canopen::NodeId, emulator::kAxisCount> parse_nodes(const std::string& text) {
-  std::array<canopen::NodeId, emulator::kAxisCount> nodes{1, 2, 3};
+// "knee=1,ankle_pf=2,ankle_ie=3" over the bench's node-ids; any subset, the rest keep the bench's. None
+// may be the hip robot's: its scenario clock RPDO is 200h + its node-id, a drive's RPDO1 200h + the drive's.
+std::array<int, plant::kJointCount> parse_nodes(const std::string& text, const config::BenchConfig& bench) {
+  std::array<int, plant::kJointCount> nodes = bench.nodes;
   if (text.empty()) return nodes;
   std::string_view rest = text;
   while (!rest.empty()) {
@@ -98,14 +100,18 @@ std::array<canopen::NodeId, emulator::kAxisCount> parse_nodes(const std::string&
     if (error != std::errc() || end != id.data() + id.size() || !node) {
       throw UsageError("--nodes: node-id '" + std::string(id) + "' for " + std::string(joint) + " is not 1..127");
     }
-    nodes[static_cast<std::size_t>(index)] = *node;
+    nodes[static_cast<std::size_t>(index)] = static_cast<int>(node->value());
   }
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     for (std::size_t k = i + 1; k < nodes.size(); ++k) {
       if (nodes[i] == nodes[k]) {
         throw UsageError("--nodes: " + std::string(plant::kJointNames[i]) + " and " + plant::kJointNames[k] +
-                         " both have node-id " + std::to_string(nodes[i].value()));
+                         " both have node-id " + std::to_string(nodes[i]));
       }
+    }
+    if (nodes[i] == bench.hip_node) {
+      throw UsageError("--nodes: node-id " + std::to_string(nodes[i]) + " for " + plant::kJointNames[i] +
+                       " is the hip robot's (hip_node " + std::to_string(bench.hip_node) + ")");
     }
   }
   return nodes;
@@ -141,38 +147,40 @@ void log_event(const EmulatorEvent& event) {
 }
 
 int run_emulate(const EmulateOptions& options) {
-  EmulatorOptions emulator_options;
+  // The bench's node-ids, hip node, drive data and SYNC period, as the daemon reads them (ConfigError:
+  // exit 2 in main); --nodes over them.
+  config::BenchConfig bench = options.config.empty() ? config::default_bench_config() : config::load_bench_config(options.config);
+  bench::EmulatedBenchOptions emulated;
   try {
-    emulator_options.nodes = parse_nodes(options.nodes);
-    for (const std::string& text : options.faults) emulator_options.faults.push_back(emulator::parse_fault_spec(text));
+    bench.nodes = parse_nodes(options.nodes, bench);
+    for (const std::string& text : options.faults) emulated.faults.push_back(emulator::parse_fault_spec(text));
   } catch (const std::invalid_argument& error) {
     std::fprintf(stderr, "legbench emulate: %s\n", error.what());
     return kExitBadInput;
   }
-  emulator_options.lockstep = options.lockstep;
+  emulated.lockstep = options.lockstep;
   if (options.serve && !options.bus.starts_with(kVirtualScheme)) {
     std::fprintf(stderr, "legbench emulate: --serve hosts a virtual hub and needs a virtual:PATH bus, not '%s'\n",
                  options.bus.c_str());
     return kExitBadInput;
   }
 
-  // The leg and its hip motion: the scenario's, or the defaults (fixed socket, no ground).
-  plant::LegParameters leg;
-  std::unique_ptr<plant::HipMotionSource> hip = std::make_unique<plant::FixedHip>();
-  if (!options.scenario.empty()) {
-    const config::Scenario scenario = config::load_scenario(options.scenario);  // ConfigError: exit 2 in main
-    leg = scenario.parameters;
-    hip = std::make_unique<plant::HipTrajectory>(scenario.hip_motion());
-    emulator_options.physics.simulation = scenario.simulation_options();
-  }
+  // The leg, its hip motion and ground: the scenario's, or the defaults (fixed socket, no ground).
+  std::optional<config::Scenario> scenario;
+  if (!options.scenario.empty()) scenario = config::load_scenario(options.scenario);  // ConfigError: exit 2 in main
+  const plant::LegParameters leg = scenario ? scenario->parameters : plant::LegParameters{};
+  // The home pose (all 0): a daemon on this bus homes the drives there, as on a real bench whose leg is
+  // set to it before a run (README, "Home pose"); the daemon then ramps the leg to the start pose.
+  emulated.start_q = plant::JointVector::Zero();
+  emulated.on_event = log_event;
+  emulated.on_message = [](std::string_view text) { spdlog::info("{}", text); };
 
   StopSignals signals;  // before any thread
   std::unique_ptr<can::VirtualHub> hub;
-  std::unique_ptr<can::Bus> bus;
-  std::unique_ptr<DriveEmulator> emulator;
+  std::unique_ptr<bench::EmulatedBench> drives;
   try {
-    // The emulator first: it checks the fault specs against the nodes before anything touches a bus.
-    emulator = std::make_unique<DriveEmulator>(leg, config::default_drive_data(), *hip, emulator_options);
+    // The drives first: they check the fault specs against the nodes before anything touches a bus.
+    drives = std::make_unique<bench::EmulatedBench>(scenario ? &*scenario : nullptr, leg, bench, std::move(emulated));
     if (options.serve) {
       can::VirtualHubOptions hub_options;
       hub_options.socket_path = options.bus.substr(kVirtualScheme.size());
@@ -180,20 +188,18 @@ int run_emulate(const EmulateOptions& options) {
       hub = std::make_unique<can::VirtualHub>(hub_options);
       hub->start();
     }
-    bus = can::open_bus(options.bus);
+    drives->start(options.bus);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "legbench emulate: %s\n", error.what());
     return kExitBadInput;
   }
-  spdlog::info("emulating knee, ankle_pf, ankle_ie as nodes {}, {}, {} on {}{} ({})", emulator_options.nodes[0].value(),
-               emulator_options.nodes[1].value(), emulator_options.nodes[2].value(), options.bus,
-               options.serve ? " (hub served here)" : "", options.lockstep ? "lockstep, virtual time" : "real time");
+  const emulator::EmulatorOptions& emulator_options = drives->emulator().options();
+  spdlog::info("emulating knee, ankle_pf, ankle_ie as nodes {}, {}, {} on {}{} ({}); the hip robot on node {}",
+               bench.nodes[0], bench.nodes[1], bench.nodes[2], options.bus, options.serve ? " (hub served here)" : "",
+               options.lockstep ? "lockstep, virtual time" : "real time", bench.hip_node);
+  spdlog::info("drive data {}; the leg stands in the home pose (all joints 0)", bench.drives_source);
   for (const emulator::FaultSpec& fault : emulator_options.faults) spdlog::info("fault planned: {}", fault.text);
-
-  emulator::RunnerOptions runner_options;
-  runner_options.on_event = log_event;
-  runner_options.on_message = [](std::string_view text) { spdlog::info("{}", text); };
-  EmulatorRunner runner(*emulator, *bus, runner_options);
+  const emulator::EmulatorRunner& runner = *drives->runner();
   if (runner.listening()) spdlog::info("runtime faults: `emulator fault SPEC` on the hub's control socket");
 
   int exit_code = kExitOk;
@@ -211,8 +217,8 @@ int run_emulate(const EmulateOptions& options) {
       break;
     }
   }
-  runner.stop();
-  spdlog::info("emulated {} SYNCs; {} frames received, {} sent, {} refused", emulator->sync_count(),
+  drives->stop();
+  spdlog::info("emulated {} SYNCs; {} frames received, {} sent, {} refused", drives->emulator().sync_count(),
                runner.frames_received(), runner.frames_sent(), runner.frames_refused());
   if (hub) hub->stop();
   return exit_code;
@@ -225,7 +231,12 @@ void register_emulate_command(CLI::App& app, CommandContext& context) {
   CLI::App* emulate = app.add_subcommand(
       "emulate", "Emulate the three CiA 402 drives (knee, ankle_pf, ankle_ie) on a CAN bus, on the Simbody leg.");
   emulate->add_option("--bus", options->bus, "The bus: virtual:PATH or socketcan:IF")->required();
-  emulate->add_option("--nodes", options->nodes, "Node-ids, JOINT=ID,... (default knee=1,ankle_pf=2,ankle_ie=3)");
+  emulate->add_option("--config", options->config,
+                      "Bench configuration, as `legbench run --config` reads it: node-ids, hip_node, drive data, "
+                      "SYNC period (default: the built-in bench's)")
+      ->type_name("BENCH.yaml");
+  emulate->add_option("--nodes", options->nodes,
+                      "Node-ids, JOINT=ID,... over the bench's (default knee=1,ankle_pf=2,ankle_ie=3; not hip_node)");
   emulate->add_option("--scenario", options->scenario,
                       "A scenario file for the leg: its parameters, hip motion and ground (default: fixed hip)");
   emulate->add_option("--fault", options->faults,
@@ -238,11 +249,15 @@ void register_emulate_command(CLI::App& app, CommandContext& context) {
       "Examples:\n"
       "  legbench emulate --bus virtual:/tmp/legbench.sock --serve --lockstep\n"
       "  legbench emulate --bus virtual:/tmp/legbench.sock --fault knee:following-error@1.5 --fault 2:silent@3\n"
-      "  legbench emulate --bus socketcan:vcan0 --nodes knee=4,ankle_pf=5,ankle_ie=6 --scenario scenarios/seed_swing.yaml\n"
+      "  legbench emulate --bus socketcan:vcan0 --nodes knee=5,ankle_pf=6,ankle_ie=7 --scenario scenarios/seed_swing.yaml\n"
+      "  legbench emulate --bus virtual:/tmp/x.sock --serve --lockstep --scenario scenarios/acceptance_gait.yaml\n"
+      "      then: legbench run scenarios/acceptance_gait.yaml --bus virtual:/tmp/x.sock --lockstep\n"
       "\n"
       "The drives boot pre-operational with EPOS4-like factory PDOs, 1017h = 0 (no heartbeat) and 60C2h = 2 ms;\n"
       "the master configures them by SDO. In lockstep the emulator's clock is the SYNC count, so the master's\n"
-      "SYNC paces everything (with --serve the hub then runs unpaced).\n"
+      "SYNC paces everything (with --serve the hub then runs unpaced). The leg stands in the home pose (all\n"
+      "joints 0), where the daemon homes them on this bus; the hip robot (hip_node, default 4) holds the\n"
+      "scenario's pose at time 0 until the daemon's scenario clock moves it, as in the daemon's embedded bench.\n"
       "\n"
       "Faults, JOINT_OR_NODE:KIND[@TIME_s] (time since the first SYNC; without it, at once):\n"
       "  following-error   the joint is blocked by a brake until the drive's following-error check trips (8611h)\n"

@@ -10,10 +10,10 @@
 #include <limits>
 #include <optional>
 #include <string_view>
+#include <utility>
+
 #include <spdlog/spdlog.h>
 
-#include "bench/run/feedforward_model.h"
-#include "drivers/can/bus_url.h"
 
 namespace legbench::bench {
 
@@ -70,9 +70,22 @@ plant::JointVector embedded_home_angles(const config::Scenario& scenario) { retu
 EmbeddedBench::EmbeddedBench(const config::Scenario& scenario, const plant::LegParameters& emulated_leg,
                              const config::BenchConfig& bench, bool lockstep,
                              const std::vector<emulator::FaultSpec>& faults, ContactFeed* contact)
-    : socket_path_(fresh_socket_path()), hip_source_(scenario.hip_motion()) {
+    : socket_path_(fresh_socket_path()) {
   // A daemon that was killed could not remove its hub's sockets; the next one does.
   remove_stale_embedded_sockets(socket_path_.parent_path());
+  EmulatedBenchOptions options;
+  options.lockstep = lockstep;
+  options.faults = faults;
+  // The leg stands in the scenario's start pose, as an operator sets it on the bench before a run (and
+  // the daemon homes it there: embedded_home_angles). At q = 0 a scenario whose start pose has the heel
+  // on the ground would start with the foot in the ground.
+  options.start_q = embedded_home_angles(scenario);
+  options.contact = contact;
+  options.on_event = [](const emulator::EmulatorEvent& event) { spdlog::debug("emulator: axis {} event", event.axis); };
+  options.on_message = [](std::string_view text) { spdlog::info("emulator: {}", text); };
+  // The drives first: a bad fault spec is refused before a hub is made.
+  drives_ = std::make_unique<EmulatedBench>(&scenario, emulated_leg, bench, std::move(options));
+
   can::VirtualHubOptions hub;
   hub.socket_path = socket_path_.string();
   hub.pacing = !lockstep;
@@ -82,45 +95,7 @@ EmbeddedBench::EmbeddedBench(const config::Scenario& scenario, const plant::LegP
   hub_ = std::make_unique<can::VirtualHub>(hub);
   hub_->start();
   if (hub_->realtime_error() != 0) spdlog::warn("the embedded CAN hub runs without real-time priority (errno {})", hub_->realtime_error());
-  emulator_bus_ = can::open_bus(bus_url());
-
-  hip_ = std::make_unique<plant::WarpedHipMotion>(hip_source_);
-  emulator::EmulatorOptions options;
-  for (int j = 0; j < plant::kJointCount; ++j) options.nodes[j] = *canopen::NodeId::from(static_cast<unsigned>(bench.nodes[j]));
-  options.faults = faults;
-  options.lockstep = lockstep;
-  options.physics.simulation = scenario.simulation_options();
-  options.physics.timing.period = std::chrono::milliseconds(bench.sync_period_ms);
-  // The leg stands in the scenario's start pose, as an operator sets it on the bench before a run (and
-  // the daemon homes it there: embedded_home_angles). At q = 0 a scenario whose start pose has the heel
-  // on the ground would start with the foot in the ground.
-  options.start_q = embedded_home_angles(scenario);
-  options.hip_clock_node = canopen::NodeId::from(static_cast<unsigned>(bench.hip_node));
-  options.hip_clock = hip_.get();
-  if (contact != nullptr) {
-    const std::chrono::nanoseconds period = std::chrono::milliseconds(bench.sync_period_ms);
-    options.on_step = [contact, period](const plant::PlantState& state, std::chrono::nanoseconds time) {
-      telemetry::ContactSample sample;
-      // The step ran on the SYNC at `time` and reached the state of the next SYNC, which the drives
-      // report then: that is the time the sample describes (bus time: SYNCs x period, in both modes).
-      sample.run_time_ns = (time + period).count();
-      for (int i = 0; i < 3; ++i) {
-        sample.heel_force_N[i] = state.contact.heel_N[i];
-        sample.toe_force_N[i] = state.contact.toe_N[i];
-      }
-      // The emulated hip robot's encoder: where the hip is (in loaded mode the axis's slider, not y_m).
-      sample.hip_measured = true;
-      sample.hip_position_m = {state.hip.position_m.x(), state.hip.position_m.y()};
-      contact->try_push(sample);  // full: the daemon is behind; telemetry of contact is best effort
-    };
-  }
-  emulator_ = std::make_unique<emulator::DriveEmulator>(emulated_leg, bench.drives, *hip_, std::move(options));
-  emulator::RunnerOptions runner;
-  runner.on_event = [](const emulator::EmulatorEvent& event) { spdlog::debug("emulator: axis {} event", event.axis); };
-  runner.on_message = [](std::string_view text) { spdlog::info("emulator: {}", text); };
-  // In real time the emulated drives must keep up like hardware does: just below the loop's priority.
-  if (!lockstep && bench.realtime.priority > 1) runner.realtime_priority = bench.realtime.priority - 1;
-  runner_ = std::make_unique<emulator::EmulatorRunner>(*emulator_, *emulator_bus_, std::move(runner));
+  drives_->start(bus_url());
 }
 
 EmbeddedBench::~EmbeddedBench() { stop(); }
@@ -128,8 +103,7 @@ EmbeddedBench::~EmbeddedBench() { stop(); }
 can::HubStats EmbeddedBench::stop() {
   if (stopped_) return stats_;
   stopped_ = true;
-  if (runner_) runner_->stop();
-  emulator_bus_.reset();
+  if (drives_) drives_->stop();
   if (hub_) stats_ = hub_->stop();
   return stats_;
 }

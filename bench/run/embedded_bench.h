@@ -1,13 +1,14 @@
 #pragma once
-// EmbeddedBench: the bench a newcomer gets with no hardware — a virtual CAN hub and the three emulated
-// drives (drivers/emulator) with the scenario's plant (the leg, its hip motion, the ground), hosted by
-// the daemon in its own process and always stopped with it. The master then opens bus_url() like any
-// other bus: the loop does not know the drives are emulated.
+// EmbeddedBench: the bench a newcomer gets with no hardware — a virtual CAN hub and the emulated bench
+// (emulated_bench.h: the three drives with the scenario's plant, the hip robot that follows the daemon's
+// scenario clock; the same as `legbench emulate` puts on a bus), hosted by the daemon in its own process
+// and always stopped with it. The master then opens bus_url() like any other bus: the loop does not know
+// the drives are emulated.
 //
-// The emulated hip is a hip-motion robot on node BenchConfig::hip_node that follows the scenario clock
-// the daemon sends (drivers/hip/hip_time_pdo.h); the plant's contact forces are pushed into `contact`
-// after every SYNC (the daemon forwards them as the Contact topic: on a real bench a force plate would).
-// Lockstep: the hub does not pace the bus, and the emulator runs on SYNC-derived virtual time.
+// What only an in-process bench has: the leg stands in the scenario's start pose (embedded_home_angles),
+// and the plant's contact forces are pushed into `contact` after every SYNC (the daemon forwards them as
+// the Contact topic: on a real bench a force plate would). Lockstep: the hub does not pace the bus, and
+// the emulator runs on SYNC-derived virtual time.
 
 #include <filesystem>
 #include <memory>
@@ -17,13 +18,9 @@
 #include "bench/config/bench_config.h"
 #include "bench/config/scenario.h"
 #include "bench/run/bench_loop.h"
-#include "drivers/can/bus.h"
+#include "bench/run/emulated_bench.h"
 #include "drivers/can/virtual_hub.h"
-#include "drivers/emulator/drive_emulator.h"
-#include "drivers/emulator/emulator_runner.h"
 #include "drivers/emulator/fault_spec.h"
-#include "plant/hip_trajectory.h"
-#include "plant/warped_motion.h"
 
 namespace legbench::bench {
 
@@ -55,12 +52,8 @@ class EmbeddedBench {
 
  private:
   std::filesystem::path socket_path_;
+  std::unique_ptr<EmulatedBench> drives_;
   std::unique_ptr<can::VirtualHub> hub_;
-  std::unique_ptr<can::Bus> emulator_bus_;
-  plant::HipTrajectory hip_source_;
-  std::unique_ptr<plant::WarpedHipMotion> hip_;
-  std::unique_ptr<emulator::DriveEmulator> emulator_;
-  std::unique_ptr<emulator::EmulatorRunner> runner_;
   bool stopped_ = false;
   can::HubStats stats_{};
 };

@@ -42,7 +42,7 @@ TEST(EmulateCommand, HelpIsTheManual) {
   const test::TestDirectory dir("emulate-help");
   const test::CliRun run = run_legbench("emulate --help", dir.dir());
   EXPECT_EQ(run.exit_code, 0);
-  for (const char* text : {"Examples:", "--bus", "--nodes", "--scenario", "--fault", "--lockstep", "--serve",
+  for (const char* text : {"Examples:", "--bus", "--config", "--nodes", "--scenario", "--fault", "--lockstep", "--serve", "home pose",
                            "following-error", "bus-off[=MS]", "emulator fault SPEC"}) {
     EXPECT_NE(run.out.find(text), std::string::npos) << text;
   }
@@ -63,6 +63,10 @@ TEST(EmulateCommand, BadArgumentsAreExit2WithTheReason) {
   expect_bad("emulate --bus virtual:/tmp/lb-none.sock --nodes knee=0", "--nodes: node-id '0' for knee is not 1..127");
   expect_bad("emulate --bus virtual:/tmp/lb-none.sock --nodes knee=2", "--nodes: knee and ankle_pf both have node-id 2");
   expect_bad("emulate --bus virtual:/tmp/lb-none.sock --nodes hip=4", "--nodes: unknown joint 'hip'");
+  // The hip robot's scenario clock is RPDO 200h + hip_node: a drive there would take it for its RPDO1.
+  expect_bad("emulate --bus virtual:/tmp/lb-none.sock --nodes ankle_ie=4",
+             "--nodes: node-id 4 for ankle_ie is the hip robot's (hip_node 4)");
+  expect_bad("emulate --bus virtual:/tmp/lb-none.sock --config nowhere-bench.yaml", "nowhere-bench.yaml");
   expect_bad("emulate --bus socketcan:can0 --serve", "--serve hosts a virtual hub and needs a virtual:PATH bus");
   expect_bad("emulate --bus virtual:/tmp/lb-nobody-serves-this.sock", "legbench emulate: virtual:/tmp/lb-nobody");
   expect_bad("emulate --bus virtual:/tmp/lb-none.sock --scenario nowhere.yaml", "nowhere.yaml");

@@ -185,8 +185,11 @@ int run_emulate(const EmulateOptions& options) {
       can::VirtualHubOptions hub_options;
       hub_options.socket_path = options.bus.substr(kVirtualScheme.size());
       hub_options.pacing = !options.lockstep;  // lockstep: as fast as the master goes
+      // As the embedded hub: in real time it stands for the bus's hardware, just below the loop's priority.
+      if (!options.lockstep && bench.realtime.priority > 1) hub_options.realtime_priority = bench.realtime.priority - 1;
       hub = std::make_unique<can::VirtualHub>(hub_options);
       hub->start();
+      if (hub->realtime_error() != 0) spdlog::warn("the CAN hub runs without real-time priority (errno {})", hub->realtime_error());
     }
     drives->start(options.bus);
   } catch (const std::exception& error) {

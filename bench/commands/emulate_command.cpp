@@ -270,6 +270,8 @@ void register_emulate_command(CLI::App& app, CommandContext& context) {
       "  over-temperature  the winding is heated past its limit; it cools, then a reset succeeds (4210h)\n"
       "  silent            the node leaves the bus: sends nothing, hears nothing\n"
       "  bus-off[=MS]      bus-off for MS ms (default 100), then EMCY 81FDh and Fault\n"
+      "  plant-divergence  a non-finite torque into the plant at the joint: the plant diverges, every drive\n"
+      "                    trips with a position sensor error (7320h)\n"
       "At run time, on a virtual bus: send `emulator fault SPEC` to the hub's control socket PATH.ctl, e.g.\n"
       "  echo 'emulator fault ankle_ie:over-temperature' | socat - UNIX-CONNECT:/tmp/legbench.sock.ctl,type=5\n"
       "\n"

@@ -169,6 +169,9 @@ void DriveEmulator::apply(const FaultSpec& spec, int axis) {
     case FaultKind::bus_off:
       d.enter_bus_off(now_, spec.bus_off_duration);
       break;
+    case FaultKind::plant_divergence:
+      physics_->inject_non_finite_torque(axis);
+      break;
   }
   if (injection_event_count_ < kInjectionEventCapacity) {
     injection_events_[injection_event_count_++] =

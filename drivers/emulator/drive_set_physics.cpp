@@ -1,6 +1,7 @@
 #include "drivers/emulator/drive_set_physics.h"
 
 #include <exception>
+#include <limits>
 #include <string>
 
 #include "plant/newton_euler.h"
@@ -71,6 +72,7 @@ void DriveSetPhysics::reset(const plant::JointVector& q, const plant::JointVecto
   torques_.setZero();
   for (auto& brake : brakes_) brake.reset();
   for (auto& brake : holding_) brake.reset();
+  non_finite_torque_.fill(false);
 }
 
 JointBrake DriveSetPhysics::brake_here(int index) const {
@@ -111,6 +113,7 @@ const AxisFeedbacks& DriveSetPhysics::step(const AxisCommands& commands) {
                          (*brake)->damping_Nms_per_rad * state.qd[i];
         }
       }
+      if (non_finite_torque_[i]) torques_[i] = std::numeric_limits<double>::quiet_NaN();
     }
     last_finite_ = state;
     // Simbody throws on a state it cannot realize (a NaN in the mass matrix): an emulated drive must

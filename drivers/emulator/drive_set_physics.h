@@ -98,6 +98,9 @@ class DriveSetPhysics {
   void apply_brake(int index);
   void release_brake(int index) { brakes_[index].reset(); }
   bool brake_applied(int index) const { return brakes_[index].has_value(); }
+  // Fault injection (drive_emulator.h, plant-divergence): from the next step on, the plant is handed a
+  // non-finite torque at joint `index`, the input a diverging simulation feeds itself; divergence() follows.
+  void inject_non_finite_torque(int index) { non_finite_torque_[index] = true; }
   // The holding brake of an axis (DriveSetOptions::holding_brakes) is closed.
   bool holding_brake_closed(int index) const { return holding_[index].has_value(); }
 
@@ -130,6 +133,7 @@ class DriveSetPhysics {
   AxisFeedbacks feedback_{};
   plant::JointVector torques_ = plant::JointVector::Zero();
   std::array<std::optional<JointBrake>, kAxisCount> brakes_{};
+  std::array<bool, kAxisCount> non_finite_torque_{};
   bool holding_brakes_ = false;
   std::array<std::optional<JointBrake>, kAxisCount> holding_{};
   plant::JointVector joint_inertia_kgm2_ = plant::JointVector::Zero();  // with armature, at q = 0

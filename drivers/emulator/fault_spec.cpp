@@ -12,7 +12,7 @@ namespace legbench::emulator {
 
 namespace {
 
-constexpr std::array<std::pair<std::string_view, FaultKind>, 7> kKinds{{
+constexpr std::array<std::pair<std::string_view, FaultKind>, 8> kKinds{{
     {"following-error", FaultKind::following_error},
     {"heartbeat-loss", FaultKind::heartbeat_loss},
     {"rpdo-timeout", FaultKind::rpdo_timeout},
@@ -20,9 +20,11 @@ constexpr std::array<std::pair<std::string_view, FaultKind>, 7> kKinds{{
     {"over-temperature", FaultKind::over_temperature},
     {"silent", FaultKind::silent},
     {"bus-off", FaultKind::bus_off},
+    {"plant-divergence", FaultKind::plant_divergence},
 }};
 constexpr std::string_view kKindList =
-    "following-error, heartbeat-loss, rpdo-timeout, over-current, over-temperature, silent, bus-off[=ms]";
+    "following-error, heartbeat-loss, rpdo-timeout, over-current, over-temperature, silent, bus-off[=ms], "
+    "plant-divergence";
 constexpr std::string_view kFormat = "JOINT_OR_NODE:KIND[@TIME_s], e.g. knee:following-error@1.5";
 constexpr long kMaxBusOffMs = 3'600'000;  // an hour: beyond it surely a typo
 

@@ -14,6 +14,9 @@
 //                                      the winding then cools, so a fault reset succeeds a moment later
 //                    silent            the node leaves the bus: sends nothing, hears nothing, from then on
 //                    bus-off[=MS]      the node is bus-off for MS ms (default 100), then EMCY 81FDh and Fault
+//                    plant-divergence  the plant is handed a non-finite torque at the joint from then on, as a
+//                                      diverging simulation makes one: its state stops being finite, and every
+//                                      drive trips with 7320h (DriveSetPhysics::divergence)
 //     TIME_s         emulator time in seconds since the first SYNC (virtual time in lockstep); without it the
 //                    fault applies at once (at start: before the boot-up message)
 //
@@ -28,7 +31,16 @@
 
 namespace legbench::emulator {
 
-enum class FaultKind { following_error, heartbeat_loss, rpdo_timeout, over_current, over_temperature, silent, bus_off };
+enum class FaultKind {
+  following_error,
+  heartbeat_loss,
+  rpdo_timeout,
+  over_current,
+  over_temperature,
+  silent,
+  bus_off,
+  plant_divergence,
+};
 
 std::string_view to_string(FaultKind kind);
 

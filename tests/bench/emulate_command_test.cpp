@@ -43,7 +43,7 @@ TEST(EmulateCommand, HelpIsTheManual) {
   const test::CliRun run = run_legbench("emulate --help", dir.dir());
   EXPECT_EQ(run.exit_code, 0);
   for (const char* text : {"Examples:", "--bus", "--config", "--nodes", "--scenario", "--fault", "--lockstep", "--serve", "home pose",
-                           "following-error", "bus-off[=MS]", "emulator fault SPEC"}) {
+                           "following-error", "bus-off[=MS]", "plant-divergence", "emulator fault SPEC"}) {
     EXPECT_NE(run.out.find(text), std::string::npos) << text;
   }
 }

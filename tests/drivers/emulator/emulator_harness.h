@@ -179,9 +179,12 @@ inline EmulatorOptions lockstep_options() {
 
 // The three drives on the default leg (fixed hip, no ground), on a Wire.
 struct ThreeDrives {
+  // hip_source: another hip motion than the fixed one (referenced; it must outlive this).
   explicit ThreeDrives(EmulatorOptions options = lockstep_options(),
-                       plant::JointVector start_q = plant::JointVector(0.3, 0.0, 0.0))
-      : emulator(plant::LegParameters{}, config::default_drive_data(), hip, with_start(std::move(options), start_q)),
+                       plant::JointVector start_q = plant::JointVector(0.3, 0.0, 0.0),
+                       const plant::HipMotionSource* hip_source = nullptr)
+      : emulator(plant::LegParameters{}, config::default_drive_data(), hip_source != nullptr ? *hip_source : hip,
+                 with_start(std::move(options), start_q)),
         wire([this](const CanFrame& f, nanoseconds now, FrameList& out) { emulator.on_frame(f, now, out); },
              [this](nanoseconds now, FrameList& out) { emulator.on_time(now, out); }) {
     FrameList out;

@@ -55,7 +55,7 @@ TEST(FaultSpec, ErrorsNameTheSpecAndTheProblem) {
   EXPECT_EQ(error_of("128:silent").substr(0, 30), "fault spec '128:silent': '128'");
   EXPECT_EQ(error_of("knee:explode"),
             "fault spec 'knee:explode': unknown kind 'explode' (known: following-error, heartbeat-loss, "
-            "rpdo-timeout, over-current, over-temperature, silent, bus-off[=ms])");
+            "rpdo-timeout, over-current, over-temperature, silent, bus-off[=ms], plant-divergence)");
   EXPECT_EQ(error_of("knee:silent@"), "fault spec 'knee:silent@': time '' after '@' is not a number of seconds >= 0");
   EXPECT_EQ(error_of("knee:silent@-1"),
             "fault spec 'knee:silent@-1': time '-1' after '@' is not a number of seconds >= 0");

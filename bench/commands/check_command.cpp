@@ -55,6 +55,32 @@ bool same_measurement(double a, double b) {
 // note, not a difference (the verdict still has to agree).
 constexpr std::array<std::string_view, 1> kChecksNewerThanSomeRecordings{"model_check_coverage"};
 
+// The daemon's check of this name, if its verdict has one.
+const DaemonCheck* daemon_check(const DaemonVerdict& daemon, std::string_view name) {
+  const auto it = std::find_if(daemon.checks.begin(), daemon.checks.end(), [&](const DaemonCheck& c) { return c.name == name; });
+  return it == daemon.checks.end() ? nullptr : &*it;
+}
+
+// What only the daemon knew of its recording, which no file of the recording shows: what its run folder
+// could not write (recording_complete: rows, lines, files lost) and that it could not read its
+// samples.csv back to judge it (recording_judged). Taken from its verdict into the statistics, so that
+// this check's verdict holds them as the daemon's does; each said in a note. Returns whether the daemon
+// judged its recording.
+bool take_daemon_only_facts(bench::RunStatistics& statistics, const DaemonVerdict& daemon, std::vector<std::string>& notes) {
+  if (const DaemonCheck* complete = daemon_check(daemon, "recording_complete")) {
+    statistics.recording_write_failed = !complete->passed;
+    statistics.recording_lost = complete->measured > 0.0 ? static_cast<std::uint64_t>(std::llround(complete->measured)) : 0;
+    notes.push_back(fmt::format("recording_complete: the daemon's (its run folder lost {:.0f} items, which no recording "
+                                "can show): taken from its verdict",
+                                complete->measured));
+  }
+  if (daemon_check(daemon, "recording_judged") == nullptr) return true;
+  statistics.recording_unjudged = true;
+  notes.push_back("recording_judged: the daemon could not read its recording back to judge it (taken from its verdict); "
+                  "the checks from the recording are left out here too, and judged below from it as it is now");
+  return false;
+}
+
 // Where this check and the daemon's verdict differ, one sentence each; `notes` gets what an older
 // daemon could not have judged.
 std::vector<std::string> differences(const bench::AcceptanceVerdict& here, const DaemonVerdict& daemon,
@@ -109,18 +135,26 @@ int run_check(const CheckOptions& options) {
   const std::vector<bench::LoggedEvent> events = bench::read_events_log(run.events_log);
 
   bench::RunStatistics statistics;
+  std::vector<std::string> notes;
+  const bool daemon_judged = take_daemon_only_facts(statistics, run.daemon, notes);
   const std::optional<double> safe_stop_s = bench::safe_stop_time_s(events);
   bench::ModelCheckResult model;
+  // The recording judged as it is now, when the daemon could not judge it (else the verdict itself).
+  bench::RunStatistics judged_now;
   try {
     bench::recount_loop_statistics(statistics, samples, safe_stop_s);
-    model = bench::judge_recording(statistics, samples, scenario, bench.drives);
+    judged_now = statistics;
+    judged_now.recording_unjudged = false;
+    model = bench::judge_recording(daemon_judged ? statistics : judged_now, samples, scenario, bench.drives);
   } catch (const std::out_of_range& error) {
     throw config::ConfigError(run.samples_csv.string() + ": " + error.what());
   }
-  statistics.faults = bench::count_faults(events);
-  statistics.overruns = run.overruns;
-  statistics.wakeup_latency_p999_s = run.wakeup_latency_p999_us * 1e-6;
-  statistics.telemetry_loss = run.telemetry_loss;
+  for (bench::RunStatistics* s : {&statistics, &judged_now}) {
+    s->faults = bench::count_faults(events);
+    s->overruns = run.overruns;
+    s->wakeup_latency_p999_s = run.wakeup_latency_p999_us * 1e-6;
+    s->telemetry_loss = run.telemetry_loss;
+  }
   const bench::RunFacts facts{.planned_gait_cycles = run.planned_gait_cycles,
                               .safe_stopped = run.safe_stopped.value_or(safe_stop_s.has_value()),
                               .real_time = !run.lockstep};
@@ -139,7 +173,14 @@ int run_check(const CheckOptions& options) {
     std::printf("  %-34s %12.6g %-8s limit %-10.6g %s\n", c.name.c_str(), c.measured, c.unit.c_str(), c.limit,
                 c.passed ? "ok" : "FAILED");
   }
-  std::vector<std::string> notes;
+  if (!daemon_judged) {
+    const bench::AcceptanceVerdict now = bench::evaluate_acceptance(scenario.acceptance, judged_now, facts);
+    std::printf("\nThe recording as it is now (the daemon could not judge it; not compared): %s\n", now.passed ? "PASS" : "FAIL");
+    for (const bench::AcceptanceCheck& c : now.checks) {
+      std::printf("  %-34s %12.6g %-8s limit %-10.6g %s\n", c.name.c_str(), c.measured, c.unit.c_str(), c.limit,
+                  c.passed ? "ok" : "FAILED");
+    }
+  }
   const std::vector<std::string> found = differences(verdict, run.daemon, notes);
   std::printf("\n");
   for (const std::string& note : notes) std::printf("note: %s\n", note.c_str());
@@ -180,8 +221,9 @@ void register_check_command(CLI::App& app, CommandContext& context) {
       "over the gait, current, gait cycles, faults) and computes what the daemon computes from its recording\n"
       "(motor duty, stance force, the model check); overruns, wake-up latency and the plan come from the last\n"
       "RunStatus (a recording) or the report (a run folder), telemetry loss from the seq gaps the recorder saw\n"
-      "(a recording) or the report's count. Then the verdict, and check by check: the same pass/fail and the\n"
-      "measured value within 1e-5 (relative) + 1e-6.\n"
+      "(a recording) or the report's count; what only the daemon knew of its recording, what its run folder lost\n"
+      "(recording_complete) and that it could not read it back (recording_judged), from its verdict, noted. Then\n"
+      "the verdict, and check by check: the same pass/fail and the measured value within 1e-5 (relative) + 1e-6.\n"
       "Exit status: 0 the run passes and the daemon agrees; 1 the run fails and the daemon agrees; 2 bad\n"
       "input (a missing or malformed file, named); 4 the check disagrees with the daemon (the differences listed).");
   check->callback([options, &context] { context.exit_code = run_check(*options); });

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "drivers/can/bus_url.h"
+#include "drivers/canopen/emcy.h"
 #include "plant/hip_trajectory.h"
 
 namespace legbench::bench {
@@ -58,7 +59,18 @@ void EmulatedBench::start(const std::string& bus_url) {
   if (bus_) return;
   bus_ = can::open_bus(bus_url);
   emulator::RunnerOptions runner;
-  runner.on_event = options_.on_event;
+  // A position sensor error of an emulated drive is its plant that failed: what failed is said once,
+  // which the drives' EMCY cannot carry.
+  runner.on_event = [this, reported = false](const emulator::EmulatorEvent& event) mutable {
+    const bool diverged = event.source == emulator::EmulatorEvent::Source::drive &&
+                          event.drive.kind == emulator::DriveEvent::Kind::fault &&
+                          event.drive.code == canopen::emcy_code::kPositionSensor;
+    if (diverged && !reported && options_.on_message) {
+      reported = true;
+      options_.on_message("the plant diverged, every drive trips with 7320h: " + emulator_->physics().divergence());
+    }
+    if (options_.on_event) options_.on_event(event);
+  };
   runner.on_message = options_.on_message;
   if (realtime_priority_ > 0) runner.realtime_priority = realtime_priority_;
   runner_ = std::make_unique<emulator::EmulatorRunner>(*emulator_, *bus_, std::move(runner));

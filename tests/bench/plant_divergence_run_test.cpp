@@ -90,6 +90,8 @@ TEST(PlantDivergenceRun, TheEmbeddedBenchStopsSafelyOnAPositionSensorError) {
                                       shell_quote(out.string()),
                                   dir.dir());
   expect_a_safe_stop_on_the_divergence(run, out);
+  EXPECT_NE(run.err.find("emulator: the plant diverged, every drive trips with 7320h: the plant's"), std::string::npos)
+      << run.err;
 }
 
 TEST(PlantDivergenceRun, LegbenchEmulateStopsTheDaemonSafelyOnAPositionSensorError) {
@@ -111,6 +113,7 @@ TEST(PlantDivergenceRun, LegbenchEmulateStopsTheDaemonSafelyOnAPositionSensorErr
     EXPECT_NE(log.find(std::string(joint) + " (node"), std::string::npos);
   }
   EXPECT_NE(log.find("FAULT, EMCY 0x7320"), std::string::npos) << log;
+  EXPECT_NE(log.find("the plant diverged, every drive trips with 7320h: the plant's"), std::string::npos) << log;
 }
 
 }  // namespace

@@ -35,6 +35,7 @@
 #include "bench/commands/stop_signals.h"
 #include "bench/config/bench_config.h"
 #include "bench/config/scenario.h"
+#include "bench/loop/realtime_setup.h"
 #include "bench/run/emulated_bench.h"
 #include "drivers/can/bus.h"
 #include "drivers/can/bus_error.h"
@@ -176,6 +177,13 @@ int run_emulate(const EmulateOptions& options) {
   emulated.on_message = [](std::string_view text) { spdlog::info("{}", text); };
 
   StopSignals signals;  // before any thread
+  // In real time the emulated drives stand for hardware: their memory locked as the daemon's is (the
+  // embedded ones share it), so that no page fault delays a SYNC's answer.
+  if (!options.lockstep && bench.realtime.lock_memory) {
+    const loop::RealtimeReport realtime = loop::apply_realtime_setup(
+        {.lock_memory = true, .fifo_priority = std::nullopt, .cpus = {}, .prefault_stack_kib = 0, .timer_slack_ns = std::nullopt});
+    for (const std::string& warning : realtime.warnings()) spdlog::warn("{}", warning);
+  }
   std::unique_ptr<can::VirtualHub> hub;
   std::unique_ptr<bench::EmulatedBench> drives;
   try {

@@ -309,6 +309,11 @@ CandumpRecord parse_candump_line(std::string_view line, std::size_t line_number)
   while (pos < text.size() && text[pos] != ' ' && text[pos] != '\t') ++pos;
   if (pos == interface_start) throw fail(pos, "the interface name is missing");
   const std::string_view interface = text.substr(interface_start, pos - interface_start);
+  // A longer name is no SocketCAN interface, and writing cuts it off: a log would not read back the same.
+  if (interface.size() > kMaxInterfaceNameLength) {
+    throw fail(interface_start, "the interface name '" + std::string(interface) + "' is longer than " +
+                                    std::to_string(kMaxInterfaceNameLength) + " characters (IFNAMSIZ - 1)");
+  }
   while (pos < text.size() && (text[pos] == ' ' || text[pos] == '\t')) ++pos;
   if (pos >= text.size()) throw fail(pos, "the frame is missing after the interface name");
   const std::size_t frame_start = pos;

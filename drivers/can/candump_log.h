@@ -59,7 +59,8 @@ std::string format_frame(const CanFrame& frame);
 CanFrame parse_frame(std::string_view text);  // timestamp 0; CandumpError (line 0) when invalid
 
 // A whole line, without the newline. The interface must be 1-15 characters without spaces
-// (interface names longer than that are cut off, as they cannot be SocketCAN names).
+// (interface names longer than that are cut off in writing, and an error in reading, as they cannot
+// be SocketCAN names).
 std::size_t format_candump_line(const CanFrame& frame, std::string_view interface,
                                 std::span<char, kCandumpLineCapacity> out) noexcept;
 std::string format_candump_line(const CandumpRecord& record);

@@ -135,6 +135,17 @@ TEST(CandumpLog, ParseErrorsNameLineColumnAndProblem) {
   expect_error("(1700000000.123456) can0 123#00 extra", 32, "after the frame");
 }
 
+// Found by the candump_log fuzz target: a log line with a 21-character interface name was read as it
+// was, then written cut off at 15 characters, so a log did not read back as what was read.
+TEST(CandumpLog, InterfaceNamesLongerThanSocketCanAllowsAreErrors) {
+  const std::string longest(kMaxInterfaceNameLength, 'c');
+  const CandumpRecord record = parse_candump_line("(1700000000.123456) " + longest + " 123#01");
+  EXPECT_EQ(record.interface, longest);
+  EXPECT_EQ(parse_candump_line(format_candump_line(record)), record);
+  expect_error("(1700000000.123456) can03##20011223344556 123##20011223344556677", 21, "longer than 15 characters");
+  expect_error("(1700000000.123456) " + longest + "x 123#01", 21, "longer than 15 characters");
+}
+
 TEST(CandumpLog, ReadingALogNamesTheBadLine) {
   std::istringstream log(
       "(1700000000.000001) can0 123#00\n"

@@ -90,6 +90,9 @@ if(TARGET legbench_hip)
 endif()
 
 legbench_test_folder(idl_tests idl legbench_idl)
+
+# A libFuzzer target per parser, built with clang (tests/fuzz).
+include(fuzz/fuzz_tests.cmake)
 legbench_test_folder(telemetry_tests bench/telemetry legbench_telemetry)
 
 if(LEGBENCH_BENCHMARKS)

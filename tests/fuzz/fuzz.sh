@@ -16,10 +16,14 @@ set -euo pipefail
 here=$(cd "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")" && pwd)
 # The limits an input must stay within (the issue's: 1 s, 256 MB). The CI run allows 10 s per input: on
 # a loaded 2-core machine a sanitized parse can be slowed a hundredfold, and a real hang never ends.
-rss_limit_mb=256
+# 256 MB is the limit of one allocation (malloc_limit_mb); the process' RSS may reach 512 MB, since ASan
+# and libFuzzer's corpus hold memory of their own: scenario_yaml reached 258 MB in 86000 inputs with
+# 25 MB on the heap, its largest input alone 48 MB.
+malloc_limit_mb=256
+rss_limit_mb=512
 long_timeout_s=1
 check_timeout_s=10
-# A smaller ASan quarantine than the default 256 MB, so that the RSS limit measures the parser's memory.
+# A smaller ASan quarantine than the default 256 MB: less of the RSS limit taken by freed memory.
 export ASAN_OPTIONS="quarantine_size_mb=32:detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 
@@ -47,7 +51,7 @@ run() {
   local binary="$dir/bin/${target}_fuzz"
   [[ -x "$binary" ]] || { say "no target '$target' in $dir/bin (targets: $(targets "$dir" | tr '\n' ' '))"; exit 2; }
   local work="$out/$target"
-  local args=(-rss_limit_mb="$rss_limit_mb" -malloc_limit_mb="$rss_limit_mb" -print_final_stats=1)
+  local args=(-rss_limit_mb="$rss_limit_mb" -malloc_limit_mb="$malloc_limit_mb" -print_final_stats=1)
   [[ -f "$here/dict/$target.dict" ]] && args+=(-dict="$here/dict/$target.dict")
   if [[ "$mode" == check ]]; then
     rm -rf "$work"

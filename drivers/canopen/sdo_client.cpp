@@ -123,6 +123,8 @@ CanFrame SdoClient::next_download_segment() {
 SdoClientEvent SdoClient::on_upload_initiate(const SdoInitiateUploadResponse& response, nanoseconds now) {
   if (response.object != object_) return abort_transfer(AbortCode::general_parameter_incompatibility);
   if (const auto* expedited = std::get_if<SdoExpedited>(&response.payload)) {
+    // The limit holds for every upload, also for the 1..4 bytes of an expedited one.
+    if (expedited->data.size() > options_.max_upload_size) return abort_transfer(AbortCode::out_of_memory);
     buffer_.assign(expedited->data.begin(), expedited->data.end());
     return complete();
   }

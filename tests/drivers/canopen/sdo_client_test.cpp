@@ -148,6 +148,22 @@ TEST_F(SdoClientTest, ExpeditedUploadWithoutSizeGivesAllFourBytes) {
   EXPECT_EQ(std::get<SdoCompleted>(event).data, (Bytes{0x10, 0x20, 0x30, 0x40}));
 }
 
+// Found by the sdo_client fuzz target: an expedited upload of 4 bytes completed although the client
+// takes at most 2 (the limit was checked for segmented uploads only).
+TEST(SdoClientLimits, ExpeditedUploadLargerThanTheLimitIsAborted) {
+  SdoClient small{NodeId{1}, {.timeout = 100ms, .max_upload_size = 2}};
+  ASSERT_TRUE(small.start_upload(kPositionActual, 0ms).has_value());
+  const SdoAborted abort = aborted(small.on_frame(frame(0x581, {0x43, 0x64, 0x60, 0x00, 1, 2, 3, 4}), 1ms));
+  EXPECT_EQ(abort.code, AbortCode::out_of_memory);
+  EXPECT_EQ(abort.origin, AbortOrigin::client);
+  EXPECT_TRUE(abort.frame.has_value());
+  EXPECT_FALSE(small.busy());
+
+  ASSERT_TRUE(small.start_upload(kPositionActual, 2ms).has_value());
+  const auto event = small.on_frame(frame(0x581, {0x4B, 0x64, 0x60, 0x00, 1, 2, 0, 0}), 3ms);  // 2 bytes
+  EXPECT_EQ(std::get<SdoCompleted>(event).data, (Bytes{1, 2}));
+}
+
 TEST_F(SdoClientTest, UploadLongerOrShorterThanIndicatedIsAborted) {
   ASSERT_TRUE(client.start_upload(kDeviceName, 0ms).has_value());
   ASSERT_TRUE(

@@ -106,7 +106,10 @@ SdoClientEvent SdoClient::on_download_initiate(const SdoInitiateDownloadResponse
 
 SdoClientEvent SdoClient::on_download_segment(const SdoDownloadSegmentResponse& response, nanoseconds now) {
   if (response.toggle != toggle_) return abort_transfer(AbortCode::toggle_bit_not_alternated);
-  if (last_segment_sent_) return complete();
+  if (last_segment_sent_) {
+    buffer_.clear();  // what was written is no result: a download completes without data
+    return complete();
+  }
   toggle_ = !toggle_;
   deadline_ = now + options_.timeout;
   return SdoSend{next_download_segment()};

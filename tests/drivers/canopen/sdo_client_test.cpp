@@ -164,6 +164,18 @@ TEST(SdoClientLimits, ExpeditedUploadLargerThanTheLimitIsAborted) {
   EXPECT_EQ(std::get<SdoCompleted>(event).data, (Bytes{1, 2}));
 }
 
+// Found by the sdo_client fuzz target: a segmented download completed with the bytes it had written as
+// its data, where a download's SdoCompleted carries none (sdo_client.h).
+TEST_F(SdoClientTest, SegmentedDownloadCompletesWithoutData) {
+  const Bytes name{'l', 'e', 'g', 'b', 'e', 'n', 'c', 'h'};
+  ASSERT_TRUE(client.start_download(kDeviceName, name, 0ms).has_value());
+  ASSERT_TRUE(std::holds_alternative<SdoSend>(client.on_frame(frame(0x581, {0x60, 0x08, 0x10, 0x00, 0, 0, 0, 0}), 0ms)));
+  ASSERT_TRUE(std::holds_alternative<SdoSend>(client.on_frame(frame(0x581, {0x20, 0, 0, 0, 0, 0, 0, 0}), 0ms)));
+  const auto done = client.on_frame(frame(0x581, {0x30, 0, 0, 0, 0, 0, 0, 0}), 0ms);
+  EXPECT_EQ(std::get<SdoCompleted>(done).object, kDeviceName);
+  EXPECT_TRUE(std::get<SdoCompleted>(done).data.empty());
+}
+
 TEST_F(SdoClientTest, UploadLongerOrShorterThanIndicatedIsAborted) {
   ASSERT_TRUE(client.start_upload(kDeviceName, 0ms).has_value());
   ASSERT_TRUE(

@@ -16,11 +16,13 @@ set -euo pipefail
 here=$(cd "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")" && pwd)
 # The limits an input must stay within (the issue's: 1 s, 256 MB). The CI run allows 10 s per input: on
 # a loaded 2-core machine a sanitized parse can be slowed a hundredfold, and a real hang never ends.
-# 256 MB is the limit of one allocation (malloc_limit_mb); the process' RSS may reach 512 MB, since ASan
-# and libFuzzer's corpus hold memory of their own: scenario_yaml reached 258 MB in 86000 inputs with
-# 25 MB on the heap, its largest input alone 48 MB.
+# 256 MB is the limit of one allocation (malloc_limit_mb); the process' RSS may reach 512 MB in the CI
+# run and 2 GB in the long run, since ASan and libFuzzer hold memory of their own, more the longer they
+# run: scenario_yaml's RSS grew to 258 MB in 86000 inputs with 25 MB live on the heap (and 408 MB in
+# 246000), while its largest input alone takes 48 MB.
 malloc_limit_mb=256
-rss_limit_mb=512
+check_rss_limit_mb=512
+long_rss_limit_mb=2048
 long_timeout_s=1
 check_timeout_s=10
 # A smaller ASan quarantine than the default 256 MB: less of the RSS limit taken by freed memory.
@@ -51,13 +53,13 @@ run() {
   local binary="$dir/bin/${target}_fuzz"
   [[ -x "$binary" ]] || { say "no target '$target' in $dir/bin (targets: $(targets "$dir" | tr '\n' ' '))"; exit 2; }
   local work="$out/$target"
-  local args=(-rss_limit_mb="$rss_limit_mb" -malloc_limit_mb="$malloc_limit_mb" -print_final_stats=1)
+  local args=(-malloc_limit_mb="$malloc_limit_mb" -print_final_stats=1)
   [[ -f "$here/dict/$target.dict" ]] && args+=(-dict="$here/dict/$target.dict")
   if [[ "$mode" == check ]]; then
     rm -rf "$work"
-    args+=(-timeout="$check_timeout_s" -seed=1 -runs="$bound")
+    args+=(-timeout="$check_timeout_s" -rss_limit_mb="$check_rss_limit_mb" -seed=1 -runs="$bound")
   else
-    args+=(-timeout="$long_timeout_s" -max_total_time="$bound")
+    args+=(-timeout="$long_timeout_s" -rss_limit_mb="$long_rss_limit_mb" -max_total_time="$bound")
   fi
   mkdir -p "$work/corpus" "$work/crashes"
   args+=(-artifact_prefix="$work/crashes/")

@@ -74,7 +74,7 @@ run() {
     [[ -n "$reproducer" ]] && say "replay it with: $binary $reproducer"
     exit 1
   fi
-  grep -E '^#[0-9]+ *DONE|^stat::' "$work/log" >&2 || true
+  grep -E '^#[0-9]+[[:space:]]+DONE|^stat::' "$work/log" >&2 || true
 }
 
 [[ $# -ge 2 ]] || usage

@@ -2,6 +2,7 @@
 // every frame that can arrive from a bus: the input is a sequence of virtual-bus packets (16-byte
 // struct can_frame), each decoded as the hub would and handed to every decoder. Decoders answer
 // with a Result, never an exception; what decodes re-encodes to a frame that decodes the same.
+#include <algorithm>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -76,6 +77,8 @@ void decode_all(const CanFrame& frame, co::NodeId node, std::uint32_t sync_cob_i
       // What unpacked packs again into the same bytes (the mapped part of the payload).
       const auto packed = mapping->pack(values->span());
       if (!packed) std::abort();
+      const auto mapped = frame.payload().first(mapping->byte_length());
+      if (!std::ranges::equal(packed->span(), mapped)) std::abort();
     }
   }
   (void)consumer.feed(frame, now);

@@ -101,6 +101,9 @@ foreach(tests bench_tests realtime_tests)
   add_dependencies(${tests} independent_dds_reader)
   target_compile_definitions(${tests} PRIVATE LEGBENCH_INDEPENDENT_DDS_READER="$<TARGET_FILE:independent_dds_reader>")
 endforeach()
+
+# A libFuzzer target per parser, built with clang (tests/fuzz).
+include(fuzz/fuzz_tests.cmake)
 legbench_test_folder(telemetry_tests bench/telemetry legbench_telemetry)
 
 if(LEGBENCH_BENCHMARKS)

@@ -106,7 +106,10 @@ SdoClientEvent SdoClient::on_download_initiate(const SdoInitiateDownloadResponse
 
 SdoClientEvent SdoClient::on_download_segment(const SdoDownloadSegmentResponse& response, nanoseconds now) {
   if (response.toggle != toggle_) return abort_transfer(AbortCode::toggle_bit_not_alternated);
-  if (last_segment_sent_) return complete();
+  if (last_segment_sent_) {
+    buffer_.clear();  // what was written is no result: a download completes without data
+    return complete();
+  }
   toggle_ = !toggle_;
   deadline_ = now + options_.timeout;
   return SdoSend{next_download_segment()};
@@ -123,6 +126,8 @@ CanFrame SdoClient::next_download_segment() {
 SdoClientEvent SdoClient::on_upload_initiate(const SdoInitiateUploadResponse& response, nanoseconds now) {
   if (response.object != object_) return abort_transfer(AbortCode::general_parameter_incompatibility);
   if (const auto* expedited = std::get_if<SdoExpedited>(&response.payload)) {
+    // The limit holds for every upload, also for the 1..4 bytes of an expedited one.
+    if (expedited->data.size() > options_.max_upload_size) return abort_transfer(AbortCode::out_of_memory);
     buffer_.assign(expedited->data.begin(), expedited->data.end());
     return complete();
   }

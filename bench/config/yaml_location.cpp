@@ -10,6 +10,9 @@
 #include <system_error>
 #include <utility>
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include "bench/config/input_file.h"
 #include "bench/config/text_checks.h"
 
@@ -34,6 +37,36 @@ void fail_at(const std::string& file, const YAML::Node& node, const std::string&
 
 namespace {
 
+// Takes the parser's events and keeps where the last document started.
+class DocumentMarks final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override { start = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+  YAML::Mark start = YAML::Mark::null_mark();
+};
+
+// Where a second document starts, if the text has one. Some malformed texts ("!,") leave yaml-cpp's
+// parser making empty documents at one place forever: that is a syntax error there.
+std::optional<YAML::Mark> second_document(const std::string& text, const std::string& display_name) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentMarks marks;
+  if (!parser.HandleNextDocument(marks)) return std::nullopt;
+  if (!parser.HandleNextDocument(marks)) return std::nullopt;
+  const YAML::Mark second = marks.start;
+  if (parser.HandleNextDocument(marks) && marks.start.pos == second.pos) {
+    fail_at(display_name, second, "(syntax)", "invalid YAML: the parser cannot get past this point");
+  }
+  return second;
+}
+
 std::string fmt_hex(unsigned char byte) {
   static constexpr char kHex[] = "0123456789ABCDEF";
   return {kHex[byte >> 4], kHex[byte & 0xF]};
@@ -42,20 +75,19 @@ std::string fmt_hex(unsigned char byte) {
 }  // namespace
 
 YAML::Node parse_yaml(const std::string& text, const std::string& display_name) {
-  std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(text);
+    // A second document would be silently ignored: most likely two files pasted into one. Counted
+    // with the event parser, at most two documents (YAML::LoadAll loops forever on some inputs).
+    if (const std::optional<YAML::Mark> second = second_document(text, display_name)) {
+      fail_at(display_name, *second, "(document)",
+              "a second YAML document (after '---'); a configuration file holds exactly one");
+    }
+    return YAML::Load(text);
   } catch (const YAML::ParserException& error) {
     fail_at(display_name, error.mark, "(syntax)", "invalid YAML: " + error.msg);
   } catch (const YAML::Exception& error) {
     fail_at(display_name, error.mark, "(syntax)", "invalid YAML: " + error.msg);
   }
-  // A second document would be silently ignored: most likely two files pasted into one.
-  if (documents.size() > 1) {
-    fail_at(display_name, documents[1], "(document)",
-            "a second YAML document (after '---'); a configuration file holds exactly one");
-  }
-  return documents.empty() ? YAML::Node() : documents.front();
 }
 
 std::string read_config_file(const std::filesystem::path& path, const std::string& display_name) {

@@ -26,13 +26,6 @@ using test::shell_quote;
 
 constexpr const char* kRun = "run scenarios/acceptance_gait.yaml --lockstep --cycles 1 --no-dds --quiet";
 
-fs::path the_run_folder(const fs::path& out) {
-  std::vector<fs::path> folders;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(out, ec)) folders.push_back(entry.path());
-  EXPECT_EQ(folders.size(), 1u) << out;
-  return folders.empty() ? fs::path() : folders.front();
-}
 
 // A run whose files may not grow beyond `limit_blocks` x 512 bytes (dash's `ulimit -f`), SIGXFSZ ignored,
 // so that its writes fail with EFBIG as on a full disk.
@@ -59,7 +52,7 @@ TEST(CheckDaemonOnly, ARunThatLostPartOfItsRecordingFailsAndTheCheckAgrees) {
   // 800 blocks = 400 KB: samples.csv and bus.log outgrow it within the gait; the reports stay under it.
   const CliRun run = run_with_file_size_limit(std::string(kRun) + " --out " + shell_quote(out.string()), 800, dir.dir());
   ASSERT_EQ(run.exit_code, 3) << run.out;
-  const fs::path folder = the_run_folder(out);
+  const fs::path folder = test::only_folder(out);
   const nlohmann::json summary = nlohmann::json::parse(test::read_file(folder / "summary.json"));
   ASSERT_TRUE(has_check(summary, "recording_complete")) << summary["verdict"].dump(2);
 
@@ -100,7 +93,7 @@ TEST(CheckDaemonOnly, ARecordingTheDaemonCouldNotJudgeFailsAsItDidAndIsJudgedAsI
   const fs::path out = dir.dir() / "out";
   const CliRun run = run_legbench(std::string(kRun) + " --out " + shell_quote(out.string()), dir.dir());
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  const fs::path folder = the_run_folder(out);
+  const fs::path folder = test::only_folder(out);
   as_a_daemon_that_could_not_judge_its_recording(folder / "summary.json");
 
   const CliRun check = run_legbench("check " + shell_quote(folder.string()), dir.dir());

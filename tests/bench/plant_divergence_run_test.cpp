@@ -33,13 +33,6 @@ const std::string kScenario = std::string(LEGBENCH_SOURCE_DIR) + "/scenarios/acc
 constexpr const char* kRunFlags = " --lockstep --cycles 1 --no-dds --quiet";
 constexpr const char* kFault = "knee:plant-divergence@1.0";  // emulator time: 1 s into the run, in the gait
 
-fs::path the_run_folder(const fs::path& out) {
-  std::vector<fs::path> folders;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(out, ec)) folders.push_back(entry.path());
-  EXPECT_EQ(folders.size(), 1u) << out;
-  return folders.empty() ? fs::path() : folders.front();
-}
 
 std::vector<std::string> cells(const std::string& line) {
   std::vector<std::string> out;
@@ -52,7 +45,7 @@ std::vector<std::string> cells(const std::string& line) {
 // drive's 7320h in events.log, and every drive in Fault at the end of samples.csv (so disabled).
 void expect_a_safe_stop_on_the_divergence(const CliRun& run, const fs::path& out) {
   ASSERT_EQ(run.exit_code, 3) << run.err;
-  const fs::path folder = the_run_folder(out);
+  const fs::path folder = test::only_folder(out);
   const nlohmann::json summary = nlohmann::json::parse(test::read_file(folder / "summary.json"));
   ASSERT_TRUE(summary["stop"].is_object()) << summary.dump(2);
   EXPECT_EQ(summary["stop"]["reason"], "drive_fault");

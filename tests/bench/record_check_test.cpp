@@ -27,6 +27,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using legbench::test::only_folder;
 using namespace std::chrono_literals;
 using legbench::test::CliRun;
 using legbench::test::read_file;
@@ -54,14 +55,6 @@ std::vector<std::string> lines_of(const fs::path& path) {
 }
 
 // The one folder under `dir`.
-fs::path only_folder(const fs::path& dir) {
-  std::vector<fs::path> folders;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    if (entry.is_directory()) folders.push_back(entry.path());
-  }
-  EXPECT_EQ(folders.size(), 1u) << dir;
-  return folders.empty() ? fs::path() : folders.front();
-}
 
 // The daemon's report, whichever of its names it has.
 nlohmann::json daemon_report(const fs::path& run_folder) {
@@ -80,7 +73,7 @@ class RecorderProcess {
 
   bool started() const { return process_.started(); }
   // True once its participant is up: it says so on stderr before it waits for data.
-  bool wait_until_recording() const {
+  bool wait_until_recording() {
     return process_.wait_for_output("recording domain", std::chrono::duration_cast<std::chrono::milliseconds>(kRecorderStartBound));
   }
   // Its exit code once it ended by itself; nullopt when it did not within the bound (then it is killed).

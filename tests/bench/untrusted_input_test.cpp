@@ -122,7 +122,9 @@ TEST(ScenarioFile, AFileThatIsNotUtf8IsRefusedAtTheByte) {
 
 TEST(ScenarioFile, ASecondYamlDocumentIsRefused) {
   const std::string error = scenario_error(kJoints + "---\nname: other\n");
-  EXPECT_NE(error.find("s.yaml:8:1: (document): a second YAML document"), std::string::npos) << error;
+  EXPECT_NE(error.find("s.yaml:7:1: (document): a second YAML document"), std::string::npos) << error;
+  // Text on which yaml-cpp's document loop never ends (found by the scenario fuzzer): a syntax error.
+  EXPECT_EQ(scenario_error("!,"), "s.yaml:1:2: (syntax): invalid YAML: the parser cannot get past this point");
 }
 
 TEST(ScenarioFile, ViaPointsCloserThanAMillisecondAreRefused) {

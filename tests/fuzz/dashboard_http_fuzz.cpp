@@ -1,18 +1,18 @@
-// The dashboard's HTTP requests (bench/dashboard/dashboard_server.cpp): any bytes through the request
-// parser the server reads with (Beast's, default limits), and every request that parses through what
-// the server takes from it (bench/dashboard/request_target.h): the target's path and query, the path's
-// parts, the offered subprotocols, the token comparison. Small on purpose, so that it can follow the
-// server's own request handling once that is a function of its own.
+// The dashboard's HTTP requests: any bytes through the server's own request-head parser
+// (bench/dashboard/http_request_parser.h: limits answered with 414/431/400/505), and every head that
+// parses through what the server takes from it (bench/dashboard/request_target.h): the target's path
+// and query, the path's parts, the offered subprotocols, the token comparison.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <string_view>
+#include <variant>
 
-#include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
 
+#include "bench/dashboard/http_request_parser.h"
 #include "bench/dashboard/request_target.h"
 
 namespace http = boost::beast::http;
@@ -25,19 +25,22 @@ std::string_view view(boost::beast::string_view s) { return {s.data(), s.size()}
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  http::request_parser<http::string_body> parser;
-  parser.eager(true);
-  boost::beast::error_code error;
-  std::size_t offset = 0;
-  while (offset < size && !parser.is_done()) {
-    const std::size_t used = parser.put(boost::asio::buffer(data + offset, size - offset), error);
-    if (error == http::error::need_more) break;
-    if (error) return 0;
-    if (used == 0) break;
-    offset += used;
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  const dash::HttpLimits limits;
+  const dash::HttpParse parsed = dash::parse_http_request(bytes, limits);
+  if (const auto* error = std::get_if<dash::HttpRequestError>(&parsed)) {
+    const auto status = static_cast<unsigned>(error->status);
+    if (status != 400 && status != 414 && status != 431 && status != 505) std::abort();
+    return 0;
   }
-  if (!parser.is_header_done()) return 0;
-  const http::request<http::string_body>& request = parser.get();
+  const auto* head = std::get_if<dash::HttpRequestHead>(&parsed);
+  if (head == nullptr) {
+    // Incomplete is only allowed while the bytes are within the head's limit.
+    if (size > limits.head_bytes) std::abort();
+    return 0;
+  }
+  if (head->head_bytes > size || head->head_bytes > limits.head_bytes) std::abort();
+  const http::request<http::string_body>& request = head->request;
 
   const dash::RequestTarget target = dash::parse_request_target(view(request.target()));
   if (target.path.size() > request.target().size()) std::abort();

@@ -36,10 +36,16 @@ BackgroundProcess::~BackgroundProcess() {
   }
 }
 
-bool BackgroundProcess::wait_for_output(const std::string& text, std::chrono::milliseconds bound) const {
+bool BackgroundProcess::wait_for_output(const std::string& text, std::chrono::milliseconds bound) {
   const auto deadline = std::chrono::steady_clock::now() + bound;
+  const auto said = [&] { return out().find(text) != std::string::npos || err().find(text) != std::string::npos; };
   while (std::chrono::steady_clock::now() < deadline) {
-    if (out().find(text) != std::string::npos || err().find(text) != std::string::npos) return true;
+    if (said()) return true;
+    if (pid_ > 0 && !exit_code_) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    }
+    if (exit_code_ || pid_ <= 0) return said();  // it ended: what it wrote is all there is
     std::this_thread::sleep_for(kPollStep);
   }
   return false;
@@ -51,16 +57,17 @@ void BackgroundProcess::terminate() const {
 
 std::optional<int> BackgroundProcess::wait_for_exit(std::chrono::milliseconds bound) {
   if (exit_code_) return exit_code_;
+  if (pid_ <= 0) return std::nullopt;
   const auto deadline = std::chrono::steady_clock::now() + bound;
-  while (pid_ > 0 && std::chrono::steady_clock::now() < deadline) {
+  for (;;) {  // looks at least once, also with a bound of 0
     int status = 0;
     if (::waitpid(pid_, &status, WNOHANG) == pid_) {
       exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       return exit_code_;
     }
+    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
     std::this_thread::sleep_for(kPollStep);
   }
-  return std::nullopt;
 }
 
 std::string BackgroundProcess::out() const { return read_file(out_); }

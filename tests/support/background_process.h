@@ -24,8 +24,9 @@ class BackgroundProcess {
   BackgroundProcess& operator=(const BackgroundProcess&) = delete;
 
   bool started() const { return pid_ > 0; }
-  // True once `text` appears on its stdout or stderr within `bound`.
-  bool wait_for_output(const std::string& text, std::chrono::milliseconds bound) const;
+  // True once `text` appears on its stdout or stderr within `bound` (false at once when it has ended
+  // without it).
+  bool wait_for_output(const std::string& text, std::chrono::milliseconds bound);
   // SIGTERM (the shell execs the command, so it gets it itself).
   void terminate() const;
   // Its exit code once it ended within `bound` (-1: killed by a signal); nullopt otherwise.

@@ -1,63 +1,31 @@
 #include "tests/support/legbench_child.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <thread>
-#include <utility>
-
-#include "tests/support/test_directory.h"
-
-extern char** environ;
+#include "tests/support/run_command.h"
 
 namespace legbench::test {
 
-LegbenchChild::LegbenchChild(const std::vector<std::string>& args, std::filesystem::path stderr_path)
-    : stderr_path_(std::move(stderr_path)) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(LEGBENCH_CLI));
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  if (posix_spawn(&pid_, LEGBENCH_CLI, &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
-  posix_spawn_file_actions_destroy(&actions);
+namespace {
+
+std::string command_line(const std::vector<std::string>& args) {
+  std::string line = shell_quote(LEGBENCH_CLI);
+  for (const std::string& a : args) line.append(1, ' ').append(shell_quote(a));
+  return line;
 }
 
-LegbenchChild::~LegbenchChild() {
-  if (pid_ > 0) {
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, nullptr, 0);
-  }
-}
+}  // namespace
+
+LegbenchChild::LegbenchChild(const std::vector<std::string>& args, const std::filesystem::path& stderr_path)
+    : process_(command_line(args), stderr_path.parent_path(), stderr_path.stem().string()) {}
 
 bool LegbenchChild::wait_for_stderr(const std::string& text, std::chrono::seconds patience) {
-  const auto deadline = std::chrono::steady_clock::now() + patience;
-  while (pid_ > 0 && std::chrono::steady_clock::now() < deadline) {
-    if (stderr_text().find(text) != std::string::npos) return true;
-    if (::waitpid(pid_, nullptr, WNOHANG) == pid_) {
-      pid_ = -1;  // ended before it said so
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return stderr_text().find(text) != std::string::npos && pid_ > 0;
+  return process_.wait_for_output(text, std::chrono::duration_cast<std::chrono::milliseconds>(patience)) &&
+         !process_.wait_for_exit(std::chrono::milliseconds(0)).has_value();
 }
 
 int LegbenchChild::terminate() {
-  if (pid_ <= 0) return -1;
-  ::kill(pid_, SIGTERM);
-  int status = 0;
-  ::waitpid(pid_, &status, 0);
-  pid_ = -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (!process_.started()) return -1;
+  process_.terminate();
+  return process_.wait_for_exit(std::chrono::minutes(5)).value_or(-1);
 }
-
-std::string LegbenchChild::stderr_text() const { return read_file(stderr_path_); }
 
 }  // namespace legbench::test

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -48,6 +49,16 @@ std::string read_file(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+std::filesystem::path only_folder(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> folders;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    if (entry.is_directory()) folders.push_back(entry.path());
+  }
+  EXPECT_EQ(folders.size(), 1u) << dir;
+  return folders.empty() ? std::filesystem::path() : folders.front();
 }
 
 }  // namespace legbench::test

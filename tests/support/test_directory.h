@@ -26,6 +26,10 @@ class TestDirectory {
   std::filesystem::path dir_;
 };
 
+// The one folder in `dir` (a run's folder under --out, a recording's): a test failure (and an empty
+// path) when there is none or more than one.
+std::filesystem::path only_folder(const std::filesystem::path& dir);
+
 // The whole content of a file, byte for byte ("" if it cannot be read).
 std::string read_file(const std::filesystem::path& path);
 

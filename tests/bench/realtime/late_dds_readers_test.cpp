@@ -22,6 +22,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using legbench::test::only_folder;
 using namespace std::chrono_literals;
 using legbench::test::BackgroundProcess;
 using legbench::test::read_file;
@@ -31,14 +32,6 @@ using legbench::test::shell_quote;
 constexpr auto kStartBound = 30000ms;
 constexpr auto kEndBound = 120000ms;
 
-fs::path only_folder(const fs::path& dir) {
-  std::vector<fs::path> folders;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    if (entry.is_directory()) folders.push_back(entry.path());
-  }
-  EXPECT_EQ(folders.size(), 1u) << dir;
-  return folders.empty() ? fs::path() : folders.front();
-}
 
 TEST(DdsReaders, ReadersJoiningARealTimeRunOneSecondLateGetEverySampleFromSeqZero) {
   legbench::test::TestDirectory dir("legbench_dds_readers_");

@@ -279,6 +279,7 @@ void BenchLoop::observe(CycleObservation& o) {
   tracking_for_now_history_[0] = tracking_history_[0];
   o.cycle = cycle_index_;
   o.actual_rad = measured();
+  for (int j = 0; j < kJointCount; ++j) o.position_homed[j] = parts_.drives[j]->position_homed();
   o.tracking = tracking_history_[0];
   const std::uint64_t syncs = parts_.master.syncs_sent();
   for (int j = 0; j < kJointCount; ++j) {

@@ -52,13 +52,12 @@ master::DriveConfig drive_config(const config::BenchConfig& bench, const config:
   master::DriveConfig config;
   config.units = cia402::make_drive_units(drive);
   config.mode = cia402_mode(control.modes[joint]);
-  if (control.modes[joint] == config::ControlMode::cst) {
-    // In cst the loop asks for torque itself: 6072h (by SDO and in RPDO1) and the loop's clamp keep it
-    // within what the gearhead may take for short peaks (its intermittent torque at the output, at the
-    // joint through the linkage, kinematic as the drive's units are). In csp and csv the drive's own
-    // loops and current limit bound the torque, as before.
-    config.max_torque_Nm = drive.gearhead.max_intermittent_torque_Nm * plant::linkage_ratio(drive.linkage);
-  }
+  // 6072h: what the gearhead may take for short peaks (its intermittent torque at the output, at the
+  // joint through the linkage, kinematic as the drive's units are), written in every mode so that a
+  // drive never keeps another run's limit. In cst the loop asks for torque itself, and RPDO1 and the
+  // loop's clamp hold it there too; in csp and csv the drive's current limit binds first (24 A at the
+  // knee against 19 A, with the shipped data).
+  config.max_torque_Nm = drive.gearhead.max_intermittent_torque_Nm * plant::linkage_ratio(drive.linkage);
   config.following_error_window_rad = bench.limits.following_error_window_rad;
   config.max_speed_radps = plant::drive_speed_limit_radps(drive) / plant::total_ratio(drive);
   // The drive data's output current limit, when it gives one (else the drive keeps its own).

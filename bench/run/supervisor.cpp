@@ -102,7 +102,7 @@ Finding supervise(const SupervisorLimits& limits, const CycleObservation& o) noe
   }
   for (int j = 0; j < kJointCount; ++j) {
     const JointRange& hard = limits.hard[j];
-    if (!hard.contains(o.actual_rad[j])) {  // NaN is outside too
+    if (o.position_homed[j] && !hard.contains(o.actual_rad[j])) {  // NaN is outside too
       return {StopReason::hard_limit, j, 0, o.actual_rad[j], o.actual_rad[j] < hard.min_rad ? hard.min_rad : hard.max_rad};
     }
   }

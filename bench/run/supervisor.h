@@ -88,6 +88,8 @@ struct ForeignMasterFrame {
 };
 
 struct CycleObservation {
+  // Per joint: its position is a joint angle (homed). Hard limits judge only such positions: before
+  // homing a drive's raw count means nothing (an encoder that was not power-cycled at the home pose).
   std::uint64_t cycle = 0;
   plant::JointVector target_rad = plant::JointVector::Zero();
   plant::JointVector actual_rad = plant::JointVector::Zero();
@@ -99,6 +101,7 @@ struct CycleObservation {
   std::optional<ForeignMasterFrame> foreign_master{};
   std::uint8_t duplicate_master_node = 0;  // a heartbeat with this daemon's own node-id (0: none)
   bool recording_failed = false;  // RecordingHealth::failed()
+  std::array<bool, plant::kJointCount> position_homed{true, true, true};
 };
 
 struct JointRange {

@@ -272,6 +272,7 @@ bool Cia402Drive::home_here(double joint_angle_rad) {
   const auto homed = cia402::homed(units_, position_raw_, joint_angle_rad);
   if (!homed.ok()) return false;
   units_ = homed.value;
+  homed_here_ = true;
   return true;
 }
 

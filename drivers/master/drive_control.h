@@ -105,6 +105,9 @@ class Cia402Drive {
   // Homing (b), method 37 in the drive. Runs through update(); watch homing_phase().
   void home_by_method_37(double joint_angle_rad);
   HomingPhase homing_phase() const { return homing_; }
+  // The position means a joint angle: homed here or by method 37. Before, it is a raw count of an
+  // encoder that may not have been power-cycled at the home pose.
+  bool position_homed() const { return homed_here_ || homing_ == HomingPhase::done; }
   bool homing_active() const {
     return homing_ != HomingPhase::idle && homing_ != HomingPhase::done && homing_ != HomingPhase::failed;
   }
@@ -166,6 +169,7 @@ class Cia402Drive {
 
   HomingPhase homing_ = HomingPhase::idle;
   std::int32_t home_position_ = 0;
+  bool homed_here_ = false;
   bool homing_mode_ok_ = false;
   bool homing_sdo_done_ = false;
   bool homing_sdo_failed_ = false;

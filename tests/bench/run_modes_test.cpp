@@ -58,21 +58,30 @@ std::string upper(std::string text) {
   return text;
 }
 
-// The value the master wrote to 6060h:00 of `node`, from the SDO expedited downloads in bus.log
-// ("ID#DATA", client request 600h + node, command 2Fh: one byte); -1 when there is none. The last one
-// counts.
-int mode_written_on_the_bus(const fs::path& folder, int node) {
+// The value the master last wrote by SDO expedited download to `node` ("ID#DATA" in bus.log, client
+// request 600h + node) with the request bytes `request` (command, index, subindex, e.g. "2F606000":
+// one byte to 6060h:00), as a little-endian number of `bytes` bytes; -1 when there is none.
+long written_on_the_bus(const fs::path& folder, int node, const std::string& request, int bytes) {
   std::ifstream in(folder / "bus.log");
   char id[8];
   std::snprintf(id, sizeof id, "%03X#", 0x600 + node);
-  const std::string request = std::string(id) + "2F606000";
-  int mode = -1;
+  const std::string prefix = std::string(id) + request;
+  long value = -1;
   for (std::string line; std::getline(in, line);) {
-    const std::size_t at = upper(line).find(request);
+    const std::string text = upper(line);
+    const std::size_t at = text.find(prefix);
     if (at == std::string::npos) continue;
-    mode = std::stoi(line.substr(at + request.size(), 2), nullptr, 16);
+    value = 0;
+    for (int b = bytes - 1; b >= 0; --b) {
+      value = value * 256 + std::stol(text.substr(at + prefix.size() + 2 * static_cast<std::size_t>(b), 2), nullptr, 16);
+    }
   }
-  return mode;
+  return value;
+}
+
+// The mode the master wrote to 6060h:00 of `node` (-1: none).
+int mode_written_on_the_bus(const fs::path& folder, int node) {
+  return static_cast<int>(written_on_the_bus(folder, node, "2F606000", 1));
 }
 
 // The gait rows' target angles of samples.csv, per joint.
@@ -181,6 +190,13 @@ TEST_F(RunModes, AModePerJoint) {
   EXPECT_EQ(mode_written_on_the_bus(folder, 1), 10);
   EXPECT_EQ(mode_written_on_the_bus(folder, 2), 9);
   EXPECT_EQ(mode_written_on_the_bus(folder, 3), 8);
+  // 6072h (max torque, per mille of the rated torque) is written in every mode, not only in cst: a
+  // limit of a cst run must not carry over into a later csp run on the same drive. The knee (cst) and
+  // the ankle_pf (csv) have one drive type: one value.
+  const long knee_max_torque = written_on_the_bus(folder, 1, "2B726000", 2);
+  EXPECT_GT(knee_max_torque, 0);
+  EXPECT_EQ(written_on_the_bus(folder, 2, "2B726000", 2), knee_max_torque);
+  EXPECT_GT(written_on_the_bus(folder, 3, "2B726000", 2), 0) << "no 6072h written to the csp drive";
   const nlohmann::json report = nlohmann::json::parse(read_file(folder / "summary.json"));
   EXPECT_EQ(report["verdict"]["passed"], true) << report["verdict"].dump(2);
 }

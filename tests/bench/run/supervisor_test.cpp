@@ -64,6 +64,20 @@ TEST(Supervisor, EachCheckFindsItsOwnFault) {
   }
 }
 
+TEST(Supervisor, APositionBeforeHomingIsNoJointAngleAndNotJudgedAgainstTheHardLimits) {
+  // An EPOS4 that was not power-cycled at the home pose reports a count far from it (0.7985 rad at
+  // ankle_ie, seen in configure with a foreign slave): until that drive is homed it means nothing.
+  CycleObservation o = nominal();
+  o.tracking = false;
+  o.actual_rad[2] = 0.7985;
+  o.position_homed = {true, true, false};
+  EXPECT_FALSE(supervise(default_supervisor_limits(), o));
+  o.position_homed[2] = true;
+  const Finding finding = supervise(default_supervisor_limits(), o);
+  EXPECT_EQ(finding.reason, StopReason::hard_limit);
+  EXPECT_EQ(finding.joint, 2);
+}
+
 TEST(Supervisor, CausesComeBeforeTheirSymptoms) {
   CycleObservation o = nominal();
   o.bus = BusCondition::bus_off;

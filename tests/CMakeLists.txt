@@ -56,7 +56,8 @@ if(TARGET legbench_can)
   # it needs AF_CAN, which it gets in a throw-away VM (vcan-vm) where the host has none.
   add_executable(socketcan_test drivers/can/socketcan_vcan_main.cpp)
   target_link_libraries(socketcan_test PRIVATE legbench_can legbench_test_support GTest::gtest legbench_warnings)
-  find_program(VCAN_VM vcan-vm HINTS ${PROJECT_SOURCE_DIR}/../shared/tools /work/shared/tools)
+  # Beside the source tree only (../shared/tools), or on PATH: never a machine path.
+  find_program(VCAN_VM vcan-vm HINTS ${PROJECT_SOURCE_DIR}/../shared/tools)
   if(VCAN_VM)
     add_test(NAME socketcan_vcan
              COMMAND ${VCAN_VM} --prefer-host --ifaces vcan0 --timeout 240 --

@@ -27,9 +27,11 @@
 #include "bench/commands/stop_signals.h"
 #include "bench/config/bench_config.h"
 #include "bench/config/config_error.h"
+#include "bench/config/drive_data.h"
 #include "bench/config/leg_parameters_yaml.h"
 #include "bench/config/scenario.h"
 #include "bench/config/text_checks.h"
+#include "bench/config/yaml_location.h"
 #include "bench/loop/cycle_stats.h"
 #include "bench/loop/lockstep_clock.h"
 #include "bench/loop/realtime_clock.h"
@@ -300,7 +302,9 @@ int run_daemon(const RunOptions& options) {
   StopSignals stop_signals;  // before any thread
   const auto wall_start = std::chrono::steady_clock::now();
   const std::time_t started = std::time(nullptr);
-  const config::Scenario scenario = config::load_scenario(options.scenario);
+  // Read once: the text that is parsed is the text RunInfo carries and the run folder keeps.
+  const std::string scenario_text = config::read_config_file(options.scenario, options.scenario);
+  const config::Scenario scenario = config::parse_scenario(scenario_text, options.scenario, config::default_drive_data());
   if (options.cycles > 0 && options.cycles * scenario.cycle_s > config::kMaxRunDuration_s) {
     throw config::ConfigError("--cycles " + std::to_string(options.cycles) + ": " + std::to_string(options.cycles) +
                               " cycles of " + fmt::format("{:g}", scenario.cycle_s) + " s last longer than a run may (" +
@@ -351,8 +355,7 @@ int run_daemon(const RunOptions& options) {
     telemetry::RunInfoSample info;
     info.bench = bench.bench;
     info.scenario = scenario.name;
-    std::ifstream scenario_text(options.scenario);
-    info.set_scenario_yaml(std::string(std::istreambuf_iterator<char>(scenario_text), {}));
+    info.set_scenario_yaml(scenario_text);
     info.lockstep = options.lockstep;
     info.period_s = static_cast<double>(bench.sync_period_ms) * 1e-3;
     info.legbench_version = LEGBENCH_VERSION;
@@ -387,10 +390,8 @@ int run_daemon(const RunOptions& options) {
   bench::RecordingHealth health;
   {
     // copy_file would leave a cut copy behind on a full disk: the text goes through the atomic writer.
-    std::ifstream scenario_in(options.scenario, std::ios::binary);
-    const std::string scenario_copy{std::istreambuf_iterator<char>(scenario_in), {}};
     try {
-      bench::write_file_atomically(run_dir / "scenario.yaml", scenario_copy);
+      bench::write_file_atomically(run_dir / "scenario.yaml", scenario_text);
     } catch (const std::exception& error) {
       health.report("scenario.yaml", 0, "file", error.what());
     }

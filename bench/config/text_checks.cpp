@@ -13,15 +13,15 @@ bool plain_character(char c) {
 
 bool leading_character(char c) { return plain_character(c) && c != '-' && c != '.' && c != '+'; }
 
-std::string describe_byte(unsigned char c) {
+}  // namespace
+
+std::string byte_text(unsigned char byte) {
   static constexpr char kHex[] = "0123456789ABCDEF";
   std::string out = "byte 0x";
-  out += kHex[c >> 4];
-  out += kHex[c & 0xF];
+  out += kHex[byte >> 4];
+  out += kHex[byte & 0xF];
   return out;
 }
-
-}  // namespace
 
 bool is_valid_utf8(std::string_view text) { return first_invalid_utf8(text) == std::string_view::npos; }
 
@@ -70,9 +70,9 @@ std::optional<std::string> plain_name_problem(std::string_view name) {
       const auto byte = static_cast<unsigned char>(c);
       std::string problem = "has ";
       if (byte < 0x20 || byte == 0x7F) {
-        problem.append("a control character (").append(describe_byte(byte)).append(")");
+        problem.append("a control character (").append(byte_text(byte)).append(")");
       } else if (byte >= 0x80) {
-        problem.append("a non-ASCII ").append(describe_byte(byte));
+        problem.append("a non-ASCII ").append(byte_text(byte));
       } else {
         problem.append(1, '\'').append(1, c).append(1, '\'');
       }
@@ -94,7 +94,7 @@ std::optional<std::string> printable_text_problem(std::string_view text, std::si
   for (std::size_t i = 0; i < text.size(); ++i) {
     const auto byte = static_cast<unsigned char>(text[i]);
     if (byte < 0x20 || byte == 0x7F) {
-      return "has a control character (" + describe_byte(byte) + ") at byte " + std::to_string(i + 1);
+      return "has a control character (" + byte_text(byte) + ") at byte " + std::to_string(i + 1);
     }
   }
   return std::nullopt;

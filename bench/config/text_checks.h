@@ -24,6 +24,9 @@ std::optional<std::string> plain_name_problem(std::string_view name);
 // Why `text` is not a printable text (valid UTF-8, no control characters, at most max_length bytes).
 std::optional<std::string> printable_text_problem(std::string_view text, std::size_t max_length);
 
+// "byte 0xE9": a byte for a message.
+std::string byte_text(unsigned char byte);
+
 // `text` made a plain name: every other character becomes '_', cut to kMaxNameLength, "run" if empty.
 std::string to_plain_name(std::string_view text);
 

@@ -67,10 +67,6 @@ std::optional<YAML::Mark> second_document(const std::string& text, const std::st
   return second;
 }
 
-std::string fmt_hex(unsigned char byte) {
-  static constexpr char kHex[] = "0123456789ABCDEF";
-  return {kHex[byte >> 4], kHex[byte & 0xF]};
-}
 
 }  // namespace
 
@@ -99,7 +95,7 @@ std::string read_config_file(const std::filesystem::path& path, const std::strin
     mark.line = static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
     const std::size_t newline = at == 0 ? std::string::npos : text.rfind('\n', at - 1);
     mark.column = static_cast<int>(newline == std::string::npos ? at : at - newline - 1);
-    fail_at(display_name, mark, "(encoding)", "not UTF-8 (byte 0x" + fmt_hex(static_cast<unsigned char>(text[at])) + ")");
+    fail_at(display_name, mark, "(encoding)", "not UTF-8 (" + byte_text(static_cast<unsigned char>(text[at])) + ")");
   }
   return text;
 }

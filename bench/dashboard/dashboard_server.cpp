@@ -30,6 +30,7 @@
 #include "bench/dashboard/past_runs.h"
 #include "bench/dashboard/request_target.h"
 #include "bench/dashboard/sample_json.h"
+#include "bench/run/text_escaping.h"
 
 namespace legbench::dashboard {
 
@@ -61,7 +62,7 @@ constexpr std::size_t kReadChunkBytes = 4096;
 
 // The JSON of the API and the feed: text from run folders and DDS may be any bytes; what is not
 // UTF-8 becomes U+FFFD instead of an exception out of the server's thread.
-std::string dump(const json& value) { return value.dump(-1, ' ', false, json::error_handler_t::replace); }
+std::string dump(const json& value) { return bench::json_text(value); }
 
 bool out_of_descriptors(const beast::error_code& error) {
   if (error.category() != boost::system::system_category()) return false;

@@ -7,6 +7,7 @@
 
 #include "bench/dashboard/past_runs.h"
 #include "bench/dashboard/plot_streams.h"
+#include "bench/run/text_escaping.h"
 #include "bench/dashboard/sample_json.h"
 
 namespace legbench::dashboard {
@@ -19,7 +20,7 @@ constexpr double kNsPerS = 1e9;
 
 // Text from DDS may be any bytes: what is not UTF-8 becomes U+FFFD (dump() would throw).
 FeedMessage message(const json& value, bool droppable) {
-  return {value.dump(-1, ' ', false, json::error_handler_t::replace), droppable};
+  return {bench::json_text(value), droppable};
 }
 
 json series_message(const std::string& run, const char* stream, json points) {

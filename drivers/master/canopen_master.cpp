@@ -25,6 +25,10 @@ using canopen::NmtState;
 
 namespace {
 
+// Answers a drive may owe before older SYNCs are taken as lost (a lost TPDO1 is the supervisor's:
+// missing_tpdo_cycles): 128 ms at 2 ms, far beyond any stall a run survives.
+constexpr unsigned kMaxUnansweredSyncs = 64;
+
 constexpr std::size_t kResultsKept = 256;
 
 // EventKind::tpdo_length's code: the PDO number, the frame's length << 8, the mapped length << 16.
@@ -153,7 +157,7 @@ struct CanopenMaster::Node {
   std::optional<NmtState> commanded_nmt{};
   bool nmt_confirmed = false;     // a heartbeat has shown commanded_nmt since the command
   bool boot_up_expected = false;  // a reset was sent: the next boot-up is its answer
-  // Duplicate node-id detection (see the header): the last heartbeat, and TPDO1s per SYNC period.
+  // Duplicate node-id detection (see the header): the last heartbeat, and the TPDO1 answers owed.
   bool heartbeat_period_known = false;  // 1017h written: the node's producer time is ours
   std::optional<std::chrono::nanoseconds> last_heartbeat_at{};
   std::optional<NmtState> last_heartbeat_state{};
@@ -164,12 +168,6 @@ struct CanopenMaster::Node {
   unsigned tpdo1_unanswered_syncs = 0;
   bool reported_duplicate = false;
 };
-
-namespace {
-// Answers a drive may owe before older SYNCs are taken as lost (a lost TPDO1 is the supervisor's:
-// missing_tpdo_cycles): 128 ms at 2 ms, far beyond any stall a run survives.
-constexpr unsigned kMaxUnansweredSyncs = 64;
-}  // namespace
 
 CanopenMaster::CanopenMaster(can::Bus& bus, BusClock& clock, MasterConfig config)
     : bus_(bus),

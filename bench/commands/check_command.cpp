@@ -53,7 +53,7 @@ bool same_measurement(double a, double b) {
 
 // Checks that daemons before them did not judge: missing from an older recording's verdict, they are a
 // note, not a difference (the verdict still has to agree).
-constexpr std::array<std::string_view, 1> kChecksNewerThanSomeRecordings{"model_check_coverage"};
+constexpr std::array<std::string_view, 2> kChecksNewerThanSomeRecordings{"model_check_coverage", "late_tpdos"};
 
 // The daemon's check of this name, if its verdict has one.
 const DaemonCheck* daemon_check(const DaemonVerdict& daemon, std::string_view name) {

@@ -280,6 +280,8 @@ void register_emulate_command(CLI::App& app, CommandContext& context) {
       "  bus-off[=MS]      bus-off for MS ms (default 100), then EMCY 81FDh and Fault\n"
       "  plant-divergence  a non-finite torque into the plant at the joint: the plant diverges, every drive\n"
       "                    trips with a position sensor error (7320h)\n"
+      "  host-stall[=MS]   the emulator's thread is not run for MS ms (default 20), as on a starved host: all\n"
+      "                    drives answer late (a rehearsal of the host's timing, not a drive fault)\n"
       "At run time, on a virtual bus: send `emulator fault SPEC` to the hub's control socket PATH.ctl, e.g.\n"
       "  echo 'emulator fault ankle_ie:over-temperature' | socat - UNIX-CONNECT:/tmp/legbench.sock.ctl,type=5\n"
       "\n"

@@ -413,7 +413,8 @@ int run_daemon(const RunOptions& options) {
   } else {
     bus_clock = std::make_unique<master::SteadyBusClock>();
   }
-  master::CanopenMaster master(*bus, *bus_clock, bench::master_config(bench, scenario.control, options.lockstep));
+  master::CanopenMaster master(*bus, *bus_clock, bench::master_config(bench, scenario.control, options.lockstep,
+                                                                         /*drives_in_process=*/embedded != nullptr));
   std::vector<std::unique_ptr<master::Cia402Drive>> drives;
   for (int j = 0; j < plant::kJointCount; ++j) {
     drives.push_back(std::make_unique<master::Cia402Drive>(
@@ -448,6 +449,7 @@ int run_daemon(const RunOptions& options) {
 
   bench::LoopParts parts{master, {drives[0].get(), drives[1].get(), drives[2].get()}, *loop_clock, *bus, recorder,
                          queue.get(), embedded ? &contact : nullptr};
+  parts.host_timed = embedded.get();
   bench::LoopSettings settings;
   settings.scenario = &scenario;
   settings.bench = &bench;

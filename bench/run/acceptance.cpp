@@ -91,6 +91,9 @@ AcceptanceVerdict evaluate_acceptance(const config::AcceptanceLimits& limits, co
     checks.push_back({"wakeup_latency_p999", s.wakeup_latency_p999_s * 1e6, limits.wakeup_latency_p999_max_s * 1e6, "us",
                       s.wakeup_latency_p999_s <= limits.wakeup_latency_p999_max_s});
   }
+  if (s.late_measurement_rows) {
+    checks.push_back({"late_tpdos", static_cast<double>(*s.late_measurement_rows), 0.0, "count", *s.late_measurement_rows == 0});
+  }
   checks.push_back({"telemetry_loss", static_cast<double>(s.telemetry_loss), static_cast<double>(limits.telemetry_loss_max),
                     "count", s.telemetry_loss <= static_cast<std::uint64_t>(limits.telemetry_loss_max)});
   if (s.recording_unjudged) checks.push_back({"recording_judged", 0.0, 1.0, "fraction", false});

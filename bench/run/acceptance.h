@@ -25,8 +25,11 @@
 //   faults                        EMCY errors and drive faults seen (limit 0)
 //   overruns                      loop cycles that overran (real time; lockstep: always 0)
 //   wakeup_latency_p999           us (real-time runs only)
+//   late_tpdos                    rows whose TPDO1 of some drive came after the next SYNC (limit 0; a
+//                                 timing check like the two above: in lockstep always 0); only when the
+//                                 recording has measurement_age_cycles
 //   telemetry_loss                samples the DDS ring dropped
-//   recording_judged              the checks taken from the recording (motor duty, drive temperature,
+//   recording_judged              the checks taken from the recording (motor duty, drive temperature, late TPDOs,
 //                                 stance force, the model check) could be computed; only when they could
 //                                 not (an unreadable samples.csv): FAILED, measured 0, and the motor duty
 //                                 checks with it, so that no check the run was owed is silently absent
@@ -53,6 +56,7 @@ struct RunStatistics {
   std::uint64_t overruns = 0;
   std::uint64_t telemetry_loss = 0;
   double wakeup_latency_p999_s = 0.0;
+  std::optional<std::uint64_t> late_measurement_rows;  // from the recording; none: it has no such column
   // From the recording after the run (recorded_statistics.h).
   plant::JointVector motor_duty = plant::JointVector::Zero();
   bool drive_temperature_recorded = false;

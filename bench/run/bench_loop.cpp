@@ -154,6 +154,8 @@ BenchLoop::BenchLoop(const LoopParts& parts, const LoopSettings& settings)
   reference_for_now_history_.fill(plant::JointVector::Zero());
   limits_.following_error_stop_rad = plant::JointVector::Constant(bench_.limits.following_error_stop_rad);
   limits_.missing_tpdo_cycles = bench_.limits.missing_tpdo_cycles;
+  limits_.host_stall_cycles = std::max(limits_.missing_tpdo_cycles, static_cast<int>(std::ceil(kHostStallLimit_s / period_s_)));
+  host_late_grace_cycles_ = static_cast<std::uint64_t>(limits_.host_stall_cycles);
   limits_.overruns_in_a_row = bench_.limits.overruns_in_a_row;
   // The gait phase ends when the target two periods ahead reaches the end of the warped run.
   outcome_.planned_gait_cycles = cycles_for(warp_.run_duration_s() - kTargetLeadPeriods * period_s_);
@@ -293,6 +295,11 @@ void BenchLoop::observe(CycleObservation& o) {
     d.cycles_since_tpdo = nodes_started_ && status.tpdo1_received > 0
                               ? static_cast<int>(std::min<std::uint64_t>(syncs - status.sync_of_last_tpdo1, 1'000'000))
                               : 0;
+    // Host-timed drives (host_timed_drives.h): late while their TPDO1 is, and for the stall limit after,
+    // so that the heartbeats the stall held back may come in after the TPDO1s it did.
+    const bool answering = parts_.host_timed != nullptr && parts_.host_timed->answers_syncs(j);
+    if (answering && d.cycles_since_tpdo > 0) host_late_until_[j] = cycle_index_ + host_late_grace_cycles_;
+    d.host_late = answering && (d.cycles_since_tpdo > 0 || cycle_index_ < host_late_until_[j]);
     const auto age = static_cast<std::size_t>(d.cycles_since_tpdo);
     if (age < kMeasurementAgeLimit) {
       matched_target_[j] = reference_for_now_history_[age][j];

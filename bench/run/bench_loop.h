@@ -54,6 +54,7 @@
 #include "bench/loop/loop_clock.h"
 #include "bench/run/acceptance.h"
 #include "bench/run/feedforward_model.h"
+#include "bench/run/host_timed_drives.h"
 #include "bench/run/mode_control.h"
 #include "bench/run/phase_observer.h"
 #include "bench/run/pose_ramp.h"
@@ -84,6 +85,7 @@ struct LoopParts {
   telemetry::TelemetryQueue* telemetry = nullptr;  // none: no DDS
   ContactFeed* contact = nullptr;                  // none: no plant to read (a real bench)
   PhaseObserver* phase_observer = nullptr;         // none: nobody watches (tests only)
+  const HostTimedDrives* host_timed = nullptr;      // none: drives on a real bus (host_timed_drives.h)
 };
 
 struct LoopSettings {
@@ -193,6 +195,8 @@ class BenchLoop {
   std::array<bool, kMeasurementAgeLimit> tracking_for_now_history_{};
   plant::JointVector matched_target_ = plant::JointVector::Zero();
   int measurement_age_ = 0;  // the row's CycleRecord::measurement_age_cycles
+  std::array<std::uint64_t, plant::kJointCount> host_late_until_{};  // cycle index (host_timed drives)
+  std::uint64_t host_late_grace_cycles_ = 0;
   plant::JointTrajectorySample reference_{};
   plant::WarpSample warp_now_{};   // the hip robot's scenario time at this cycle
   plant::WarpSample warp_sent_{};  // the clock sent this cycle (for the next)

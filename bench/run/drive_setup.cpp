@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "bench/run/mode_control.h"
+#include "bench/run/supervisor.h"
 #include "drivers/cia402/drive_units.h"
 #include "drivers/master/cyclic_pdos.h"
 #include "plant/drive_parameters.h"
@@ -15,13 +16,14 @@ namespace {
 // RPDO1 is watched by the drives: no set-point for this long and they fault (EMCY 8250h), so a daemon
 // that dies cannot leave a leg enabled on its last target.
 constexpr std::uint16_t kRpdoWatchdog_ms = 50;
+constexpr auto kInProcessRpdoWatchdog_ms = static_cast<std::uint16_t>(kHostStallLimit_s * 1000.0);
 constexpr auto kMasterHeartbeatConsumer = std::chrono::milliseconds(300);
 constexpr auto kLockstepHeartbeatConsumer = std::chrono::milliseconds(1000);
 
 }  // namespace
 
 master::MasterConfig master_config(const config::BenchConfig& bench, const config::ControlScenario& control,
-                                   bool lockstep) {
+                                   bool lockstep, bool drives_in_process) {
   master::MasterConfig config;
   config.sync_period = std::chrono::milliseconds(bench.sync_period_ms);
   // Lockstep: how long (wall time) the exchange waits for a drive before it counts it missing. Long: an
@@ -41,7 +43,9 @@ master::MasterConfig master_config(const config::BenchConfig& bench, const confi
     if (lockstep) node.heartbeat_consumer_time = kLockstepHeartbeatConsumer;
     // RPDO1 carries the set-point of the joint's mode (cyclic_pdos.h: 607Ah, 60FFh or 6071h).
     node.pdos = master::cyclic_pdos_for(cia402_mode(control.modes[j]));
-    node.pdos.rpdo1_event_timer_ms = kRpdoWatchdog_ms;
+    // In real time a starved hub delays every RPDO1 to emulated drives; their watchdog guards against a
+    // daemon that died, which in-process drives do not outlive (lockstep counts virtual time: unchanged).
+    node.pdos.rpdo1_event_timer_ms = drives_in_process && !lockstep ? kInProcessRpdoWatchdog_ms : kRpdoWatchdog_ms;
     config.nodes.push_back(node);
   }
   return config;

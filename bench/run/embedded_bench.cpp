@@ -100,6 +100,11 @@ EmbeddedBench::EmbeddedBench(const config::Scenario& scenario, const plant::LegP
 
 EmbeddedBench::~EmbeddedBench() { stop(); }
 
+bool EmbeddedBench::answers_syncs(int joint) const noexcept {
+  const emulator::EmulatorRunner* runner = drives_ ? drives_->runner() : nullptr;
+  return runner != nullptr && runner->answers_syncs(joint);
+}
+
 can::HubStats EmbeddedBench::stop() {
   if (stopped_) return stats_;
   stopped_ = true;

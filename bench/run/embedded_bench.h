@@ -8,7 +8,8 @@
 // What only an in-process bench has: the leg stands in the scenario's start pose (embedded_home_angles),
 // and the plant's contact forces are pushed into `contact` after every SYNC (the daemon forwards them as
 // the Contact topic: on a real bench a force plate would). Lockstep: the hub does not pace the bus, and
-// the emulator runs on SYNC-derived virtual time.
+// the emulator runs on SYNC-derived virtual time. Its drives run on this host: it tells the loop which
+// of them answer SYNCs (host_timed_drives.h), so that a late TPDO1 is the host's timing, not a fault.
 
 #include <filesystem>
 #include <memory>
@@ -19,6 +20,7 @@
 #include "bench/config/scenario.h"
 #include "bench/run/bench_loop.h"
 #include "bench/run/emulated_bench.h"
+#include "bench/run/host_timed_drives.h"
 #include "drivers/can/virtual_hub.h"
 #include "drivers/emulator/fault_spec.h"
 
@@ -32,7 +34,7 @@ std::size_t remove_stale_embedded_sockets(const std::filesystem::path& dir);
 // Where the emulated leg stands at power-on, and so the angles the daemon homes the drives at.
 plant::JointVector embedded_home_angles(const config::Scenario& scenario);
 
-class EmbeddedBench {
+class EmbeddedBench final : public HostTimedDrives {
  public:
   // Starts the hub (at a fresh socket under the temp directory) and the emulator's thread. Throws
   // std::invalid_argument / can::BusError from the parts (a bad fault spec names itself).
@@ -41,12 +43,13 @@ class EmbeddedBench {
   EmbeddedBench(const config::Scenario& scenario, const plant::LegParameters& emulated_leg,
                 const config::BenchConfig& bench, bool lockstep, const std::vector<emulator::FaultSpec>& faults,
                 ContactFeed* contact);
-  ~EmbeddedBench();  // stops the emulator, then the hub
+  ~EmbeddedBench() override;  // stops the emulator, then the hub
   EmbeddedBench(const EmbeddedBench&) = delete;
   EmbeddedBench& operator=(const EmbeddedBench&) = delete;
 
   std::string bus_url() const { return "virtual:" + socket_path_.string(); }
   const std::filesystem::path& socket_path() const { return socket_path_; }
+  bool answers_syncs(int joint) const noexcept override;
   // Stops the emulator and the hub now (idempotent); returns the hub's figures.
   can::HubStats stop();
 

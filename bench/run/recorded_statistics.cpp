@@ -22,6 +22,12 @@ void add_drive_temperatures(RunStatistics& statistics, const SamplesTable& t) {
   }
 }
 
+void add_late_measurements(RunStatistics& statistics, const SamplesTable& t) {
+  if (!t.has("measurement_age_cycles")) return;
+  const std::vector<double>& age = t.column("measurement_age_cycles");
+  statistics.late_measurement_rows = static_cast<std::uint64_t>(std::count_if(age.begin(), age.end(), [](double a) { return a != 0.0; }));
+}
+
 void add_recorded_statistics(RunStatistics& statistics, const SamplesTable& t, const plant::DriveSet& drives,
                              bool ground_contact) {
   const std::size_t n = t.rows();
@@ -38,6 +44,7 @@ void add_recorded_statistics(RunStatistics& statistics, const SamplesTable& t, c
     statistics.motor_duty[j] = nominal > 0.0 ? std::sqrt(sum_squares / static_cast<double>(n)) / nominal : 0.0;
   }
   add_drive_temperatures(statistics, t);
+  add_late_measurements(statistics, t);
   if (!ground_contact) return;
   const std::vector<double>& known = t.column("contact_known");
   const std::vector<double>& heel = t.column("heel_force_y_N");

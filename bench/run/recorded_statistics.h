@@ -11,6 +11,9 @@
 //   drive temperature  per joint, the highest of the drive's winding temperature 3201h:02 as the loop
 //                   read it (temperature_poll.h; samples.csv's <joint>_temperature_C, NaN before the
 //                   first reading), over the whole run; none when no reading came
+//   late measurements  rows whose TPDO1 of some drive had not come by the next SYNC (measurement_age_cycles
+//                   > 0): on a real bus the drives' or the bus's lateness, with drives emulated on this
+//                   host its timing (host_timed_drives.h); none in a recording without the column
 // The model check (model_check.h) is the third of these.
 
 #include "bench/run/acceptance.h"
@@ -27,5 +30,7 @@ void add_recorded_statistics(RunStatistics& statistics, const SamplesTable& samp
 // The drive temperatures alone: statistics.drive_temperature_recorded when the table has the three
 // <joint>_temperature_C columns (recordings made before them have not), and the peak of each.
 void add_drive_temperatures(RunStatistics& statistics, const SamplesTable& samples);
+// statistics.late_measurement_rows, when the table has measurement_age_cycles.
+void add_late_measurements(RunStatistics& statistics, const SamplesTable& samples);
 
 }  // namespace legbench::bench

@@ -37,6 +37,7 @@ std::string_view to_string(StopReason reason) {
     case StopReason::unexpected_nmt_state: return "unexpected_nmt_state";
     case StopReason::drive_left_enabled: return "drive_left_enabled";
     case StopReason::tpdo_length: return "tpdo_length";
+    case StopReason::host_stall: return "host_stall";
   }
   return "unknown";
 }
@@ -67,7 +68,12 @@ Finding supervise(const SupervisorLimits& limits, const CycleObservation& o) noe
   if (o.duplicate_master_node != 0) return {.reason = StopReason::duplicate_node, .node = o.duplicate_master_node};
   for (int j = 0; j < kJointCount; ++j) {
     const DriveObservation& d = o.drives[j];
-    if (d.duplicate) return {.reason = StopReason::duplicate_node, .joint = j, .code = d.duplicate_cob_id, .node = d.node};
+    // Two heartbeats close together from a host-late drive: the ones a stall held back, let through in a
+    // burst behind its TPDOs (the TPDO1 count, not time, finds a duplicate among those).
+    const bool held_back = d.host_late && (d.duplicate_cob_id & ~canopen::kNodeIdMask) == canopen::kCobIdNmtErrorControlBase;
+    if (d.duplicate && !held_back) {
+      return {.reason = StopReason::duplicate_node, .joint = j, .code = d.duplicate_cob_id, .node = d.node};
+    }
   }
   for (int j = 0; j < kJointCount; ++j) {
     // A drive that faults sends its EMCY with the same answer (or earlier): the code is the cause.
@@ -92,12 +98,21 @@ Finding supervise(const SupervisorLimits& limits, const CycleObservation& o) noe
     }
   }
   for (int j = 0; j < kJointCount; ++j) {
-    if (o.drives[j].heartbeat_lost) return {StopReason::heartbeat_lost, j};
+    // A host-timed drive's heartbeats are as late as its TPDO1s: the host's, bounded by host_stall.
+    if (o.drives[j].heartbeat_lost && !o.drives[j].host_late) return {StopReason::heartbeat_lost, j};
   }
   for (int j = 0; j < kJointCount; ++j) {
-    if (o.drives[j].cycles_since_tpdo >= limits.missing_tpdo_cycles) {
-      return {StopReason::tpdo_missing, j, 0, static_cast<double>(o.drives[j].cycles_since_tpdo),
+    const DriveObservation& d = o.drives[j];
+    if (!d.host_late && d.cycles_since_tpdo >= limits.missing_tpdo_cycles) {
+      return {StopReason::tpdo_missing, j, 0, static_cast<double>(d.cycles_since_tpdo),
               static_cast<double>(limits.missing_tpdo_cycles)};
+    }
+  }
+  for (int j = 0; j < kJointCount; ++j) {
+    const DriveObservation& d = o.drives[j];
+    if (d.host_late && d.cycles_since_tpdo >= limits.host_stall_cycles) {
+      return {StopReason::host_stall, j, 0, static_cast<double>(d.cycles_since_tpdo),
+              static_cast<double>(limits.host_stall_cycles)};
     }
   }
   for (int j = 0; j < kJointCount; ++j) {
@@ -172,6 +187,9 @@ std::string describe(const Finding& f) {
     case StopReason::heartbeat_lost: return joint + " drive heartbeat lost";
     case StopReason::tpdo_missing:
       return joint + " drive sent no TPDO1 for " + number_text(f.value) + " cycles (limit " + number_text(f.limit) + ")";
+    case StopReason::host_stall:
+      return "the host did not run the emulated " + joint + " drive for " + number_text(f.value) + " cycles (limit " +
+             number_text(f.limit) + "): this machine's timing, not the drive";
     case StopReason::hard_limit:
       return joint + " at " + number_text(f.value) + " rad is beyond its hard limit " + number_text(f.limit) + " rad";
     case StopReason::following_error:

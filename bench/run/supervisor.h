@@ -15,8 +15,11 @@
 //   unexpected_nmt_state  a drive's heartbeat reports an NMT state the daemon did not command
 //   drive_left_enabled a drive left Operation enabled while the daemon held it there (not a fault)
 //   tpdo_length        a drive's TPDO of another length than its mapping
-//   heartbeat_lost     a drive's heartbeat did not arrive within its consumer time
-//   tpdo_missing       no TPDO1 from a drive for missing_tpdo_cycles cycles in a row
+//   heartbeat_lost     a drive's heartbeat did not arrive within its consumer time (not a host-late one)
+//   tpdo_missing       no TPDO1 from a drive for missing_tpdo_cycles cycles in a row (a drive emulated on
+//                      this host that answers SYNCs is not blamed for it: host_stall below)
+//   host_stall         the host has not run its emulated drives for host_stall_cycles: the run cannot go
+//                      on, and the cause is this machine's timing, not a drive
 //   hard_limit         a joint's measured angle is outside its hard range
 //   following_error    |target - actual| above the stop limit (while tracking)
 //   soft_limit         a commanded target is outside the soft range (never command it)
@@ -57,6 +60,7 @@ enum class StopReason : std::uint8_t {
   unexpected_nmt_state,
   drive_left_enabled,
   tpdo_length,
+  host_stall,
 };
 
 std::string_view to_string(StopReason reason);
@@ -65,6 +69,9 @@ enum class BusCondition : std::uint8_t { error_active, error_warning, error_pass
 
 struct DriveObservation {
   int cycles_since_tpdo = 0;    // 0: this cycle's TPDO1 arrived
+  // Emulated on this host, answering SYNCs and lately late (host_timed_drives.h): a missing TPDO1 or a
+  // lost heartbeat is the host's timing, bounded by host_stall_cycles.
+  bool host_late = false;
   bool fault = false;           // CiA 402 Fault or Fault reaction active
   std::uint16_t emcy_code = 0;  // an EMCY this cycle (0: none, or "error reset")
   // The drive's latest EMCY error code, from any cycle (0: none, or reset since): a Fault names it.
@@ -115,8 +122,13 @@ struct SupervisorLimits {
   std::array<JointRange, plant::kJointCount> hard{};  // measured angles
   plant::JointVector following_error_stop_rad = plant::JointVector::Constant(0.05);
   int missing_tpdo_cycles = 3;
+  int host_stall_cycles = 250;  // set from kHostStallLimit_s and the period by the loop
   int overruns_in_a_row = 5;
 };
+
+// How long the host may leave emulated drives unrun before the run stops (host_stall): long beside any
+// stall a VM shows (a few ms), short beside the gait, so that a thread that died is still found.
+inline constexpr double kHostStallLimit_s = 0.5;
 
 // soft = the scenario's joint ranges (config::kJointRangesDeg), hard = soft widened by hard_margin_rad.
 SupervisorLimits default_supervisor_limits(double hard_margin_rad = 0.05);

@@ -167,7 +167,10 @@ void DriveEmulator::apply(const FaultSpec& spec, int axis) {
       d.set_silent(true);
       break;
     case FaultKind::bus_off:
-      d.enter_bus_off(now_, spec.bus_off_duration);
+      d.enter_bus_off(now_, spec.duration);
+      break;
+    case FaultKind::host_stall:
+      stall_requested_ = spec.duration;  // the runner's thread sleeps it off after this pass
       break;
     case FaultKind::plant_divergence:
       physics_->inject_non_finite_torque(axis);

@@ -32,6 +32,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "drivers/can/can_frame.h"
@@ -118,6 +119,10 @@ class DriveEmulator {
   // The axis a spec addresses (by joint, or by node-id among options().nodes); FaultSpecError otherwise.
   int axis_of(const FaultSpec& spec) const;
 
+  // A host-stall fault applied since the last call: how long the thread that runs the emulator should
+  // not run (the runner sleeps it off), once.
+  std::optional<std::chrono::milliseconds> take_stall() { return std::exchange(stall_requested_, std::nullopt); }
+
   // Hands every event since the last call to `sink`, oldest first, and forgets them.
   void drain_events(const std::function<void(const EmulatorEvent&)>& sink);
 
@@ -148,6 +153,7 @@ class DriveEmulator {
   std::vector<PendingFault> faults_;
   std::optional<hip::ScenarioClock> pending_clock_;  // the hip robot's latest scenario clock, until the SYNC
   std::array<bool, kAxisCount> brake_until_fault_{};
+  std::optional<std::chrono::milliseconds> stall_requested_;
   // Lockstep: the EMCYs the drives send after the physics step of a SYNC or from a timer (a fault the
   // step found, a heartbeat consumer's timeout) go out at the start of the next SYNC, before its TPDOs. Sent at once, it would race the
   // master's next look at the bus (the exchange waits for TPDOs, not for EMCYs), and the cycle that

@@ -139,6 +139,18 @@ class SendingSink final : public FrameSink {
 
 }  // namespace
 
+bool EmulatorRunner::answers_syncs(int axis) const noexcept {
+  return axis >= 0 && axis < kAxisCount && answering_[static_cast<std::size_t>(axis)].load(std::memory_order_relaxed);
+}
+
+void EmulatorRunner::publish_answering() {
+  for (int i = 0; i < kAxisCount; ++i) {
+    const EmulatedDrive& drive = emulator_.drive(i);
+    const bool answering = !drive.silent() && !drive.bus_off() && drive.nmt_state() == canopen::NmtState::operational;
+    answering_[static_cast<std::size_t>(i)].store(answering, std::memory_order_relaxed);
+  }
+}
+
 void EmulatorRunner::run(std::stop_token stop) {
   if (options_.realtime_priority) {
     sched_param param{};
@@ -184,6 +196,7 @@ void EmulatorRunner::run(std::stop_token stop) {
   emulator_.start(lockstep ? nanoseconds::zero() : steady_now(), out);
   flush();
   emulator_.drain_events(report);
+  publish_answering();
 
   std::array<pollfd, 3> fds{};
   while (!stop.stop_requested() && !bus_gone) {
@@ -230,7 +243,14 @@ void EmulatorRunner::run(std::stop_token stop) {
     emulator_.on_time(lockstep ? nanoseconds::zero() : steady_now(), sink);
     flush();
     emulator_.drain_events(report);
+    publish_answering();
+    if (const auto stall = emulator_.take_stall()) {
+      // A rehearsed starved host: the thread does not run, but a stop still ends the wait.
+      pollfd wake{wake_.get(), POLLIN, 0};
+      (void)::poll(&wake, 1, static_cast<int>(stall->count()));
+    }
   }
+  for (auto& answering : answering_) answering.store(false, std::memory_order_relaxed);
   if (bus_gone && end_reason_.empty()) end_reason_ = std::string("the bus ") + std::string(bus_.name()) + " went away";
   if (!end_reason_.empty()) message(end_reason_);
   finished_.store(true);

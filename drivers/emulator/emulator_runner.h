@@ -19,6 +19,7 @@
 
 #include <sys/types.h>
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -59,6 +60,10 @@ class EmulatorRunner {
   std::uint64_t frames_sent() const { return frames_sent_.load(); }
   std::uint64_t frames_refused() const { return frames_refused_.load(); }  // not_supported, failed
   std::uint64_t control_lines() const { return control_lines_.load(); }
+  // Does the drive on this axis answer SYNCs (on the bus, operational, the thread running)? Published
+  // after every pass of the thread, for a daemon in the same process to tell a drive that withholds its
+  // TPDOs (a fault, a rehearsal) from one the host has not run yet. Any thread; never blocks.
+  bool answers_syncs(int axis) const noexcept;
   // Why the thread ended by itself (the bus went away); empty while it runs or when stopped.
   std::string end_reason() const;
 
@@ -67,6 +72,7 @@ class EmulatorRunner {
   void connect_control(const std::string& bus_name);
   void serve_control();
   void message(std::string_view text) const;
+  void publish_answering();
 
   DriveEmulator& emulator_;
   can::Bus& bus_;
@@ -78,6 +84,7 @@ class EmulatorRunner {
   std::atomic<std::uint64_t> frames_refused_{0};
   std::atomic<std::uint64_t> control_lines_{0};
   std::atomic<bool> finished_{false};
+  std::array<std::atomic<bool>, kAxisCount> answering_{};
   std::string end_reason_;  // written by the thread before finished_
   std::jthread thread_;
 };

@@ -12,7 +12,7 @@ namespace legbench::emulator {
 
 namespace {
 
-constexpr std::array<std::pair<std::string_view, FaultKind>, 8> kKinds{{
+constexpr std::array<std::pair<std::string_view, FaultKind>, 9> kKinds{{
     {"following-error", FaultKind::following_error},
     {"heartbeat-loss", FaultKind::heartbeat_loss},
     {"rpdo-timeout", FaultKind::rpdo_timeout},
@@ -21,12 +21,14 @@ constexpr std::array<std::pair<std::string_view, FaultKind>, 8> kKinds{{
     {"silent", FaultKind::silent},
     {"bus-off", FaultKind::bus_off},
     {"plant-divergence", FaultKind::plant_divergence},
+    {"host-stall", FaultKind::host_stall},
 }};
 constexpr std::string_view kKindList =
     "following-error, heartbeat-loss, rpdo-timeout, over-current, over-temperature, silent, bus-off[=ms], "
-    "plant-divergence";
+    "plant-divergence, host-stall[=ms]";
 constexpr std::string_view kFormat = "JOINT_OR_NODE:KIND[@TIME_s], e.g. knee:following-error@1.5";
 constexpr long kMaxBusOffMs = 3'600'000;  // an hour: beyond it surely a typo
+constexpr long kMaxHostStallMs = 10'000;  // far beyond what a run survives (supervisor.h: host_stall)
 
 [[noreturn]] void bad(std::string_view text, const std::string& what) {
   throw FaultSpecError("fault spec '" + std::string(text) + "': " + what);
@@ -86,16 +88,19 @@ FaultSpec parse_fault_spec(std::string_view text) {
     }
   }
   if (!known) bad(text, "unknown kind '" + std::string(kind) + "' (known: " + std::string(kKindList) + ")");
+  if (spec.kind == FaultKind::host_stall) spec.duration = kDefaultHostStall;
   if (argument) {
-    if (spec.kind != FaultKind::bus_off) bad(text, "only bus-off takes a value ('=ms'), not " + std::string(kind));
+    if (spec.kind != FaultKind::bus_off && spec.kind != FaultKind::host_stall) {
+      bad(text, "only bus-off and host-stall take a value ('=ms'), not " + std::string(kind));
+    }
+    const long max_ms = spec.kind == FaultKind::bus_off ? kMaxBusOffMs : kMaxHostStallMs;
     long ms = 0;
     const auto [end, error] = std::from_chars(argument->data(), argument->data() + argument->size(), ms);
-    if (argument->empty() || error != std::errc() || end != argument->data() + argument->size() || ms <= 0 ||
-        ms > kMaxBusOffMs) {
-      bad(text, "bus-off duration '" + std::string(*argument) + "' is not a whole number of milliseconds 1.." +
-                    std::to_string(kMaxBusOffMs));
+    if (argument->empty() || error != std::errc() || end != argument->data() + argument->size() || ms <= 0 || ms > max_ms) {
+      bad(text, std::string(kind) + " duration '" + std::string(*argument) + "' is not a whole number of milliseconds 1.." +
+                    std::to_string(max_ms));
     }
-    spec.bus_off_duration = std::chrono::milliseconds(ms);
+    spec.duration = std::chrono::milliseconds(ms);
   }
   return spec;
 }

@@ -14,6 +14,10 @@
 //                                      the winding then cools, so a fault reset succeeds a moment later
 //                    silent            the node leaves the bus: sends nothing, hears nothing, from then on
 //                    bus-off[=MS]      the node is bus-off for MS ms (default 100), then EMCY 81FDh and Fault
+//                    host-stall[=MS]   the host does not run the emulator's thread for MS ms (default 20): all
+//                                      its drives answer late, as on a starved machine (JOINT_OR_NODE: any of
+//                                      them). A rehearsal of the host's timing, not a drive fault: in real
+//                                      time their TPDOs come late; in lockstep the master waits, nothing moves
 //                    plant-divergence  the plant is handed a non-finite torque at the joint from then on, as a
 //                                      diverging simulation makes one: its state stops being finite, and every
 //                                      drive trips with 7320h (DriveSetPhysics::divergence)
@@ -40,11 +44,13 @@ enum class FaultKind {
   silent,
   bus_off,
   plant_divergence,
+  host_stall,
 };
 
 std::string_view to_string(FaultKind kind);
 
 inline constexpr std::chrono::milliseconds kDefaultBusOff{100};
+inline constexpr std::chrono::milliseconds kDefaultHostStall{20};
 // The latest fault time accepted: a day. A run lasts minutes; beyond it the number is surely a typo.
 inline constexpr double kMaxFaultTime_s = 86'400.0;
 
@@ -54,7 +60,7 @@ struct FaultSpec {
   std::optional<unsigned> node;     // when named by node-id
   FaultKind kind = FaultKind::silent;
   std::optional<double> at_s;       // none: at once
-  std::chrono::milliseconds bus_off_duration = kDefaultBusOff;
+  std::chrono::milliseconds duration = kDefaultBusOff;  // bus-off's, host-stall's (its default when parsed)
 };
 
 class FaultSpecError : public std::invalid_argument {

@@ -26,8 +26,13 @@ using canopen::NmtState;
 namespace {
 
 // Answers a drive may owe before older SYNCs are taken as lost (a lost TPDO1 is the supervisor's:
-// missing_tpdo_cycles): 128 ms at 2 ms, far beyond any stall a run survives.
-constexpr unsigned kMaxUnansweredSyncs = 64;
+// missing_tpdo_cycles; a drive emulated on a stalled host is allowed up to kHostStallLimit_s, 250
+// SYNCs at 2 ms): 1 s at 2 ms.
+constexpr unsigned kMaxUnansweredSyncs = 512;
+// SYNCs in a row that a drive answered while owing no fewer older answers than at the SYNC before:
+// then one was lost on the way (a dropped frame), not late — a drive that fell behind catches up, in
+// bursts that leave it owing fewer.
+constexpr unsigned kLostAnswerSyncs = 16;
 
 constexpr std::size_t kResultsKept = 256;
 
@@ -167,6 +172,10 @@ struct CanopenMaster::Node {
   // from looking like a duplicate.
   unsigned tpdo1_unanswered_syncs = 0;
   bool reported_duplicate = false;
+  // Lost-answer detection: a TPDO1 came since the last SYNC; SYNCs in a row it did with answers owed.
+  bool tpdo1_since_sync = false;
+  unsigned steady_owed_syncs = 0;
+  unsigned owed_at_last_sync = 0;  // tpdo1_unanswered_syncs when the last SYNC went out (before counting it)
 };
 
 CanopenMaster::CanopenMaster(can::Bus& bus, BusClock& clock, MasterConfig config)
@@ -625,7 +634,10 @@ void CanopenMaster::handle_tpdo(Node& node, unsigned number, const CanFrame& fra
   std::copy(values->span().begin(), values->span().end(), store.begin());
   if (number == kTpdo1) {
     ++node.status.tpdo1_received;
-    node.status.sync_of_last_tpdo1 = syncs_;
+    // A drive answers SYNCs in order: this TPDO1 answers the oldest one still owed (the latest SYNC when
+    // it is on time), so that a late reading is compared with its own SYNC's reference.
+    node.status.sync_of_last_tpdo1 = node.status.pdos_expected ? syncs_ - node.tpdo1_unanswered_syncs : syncs_;
+    node.tpdo1_since_sync = true;
     node.tpdo1_owed = false;
     node.tpdo1_since_start = true;
   } else {
@@ -760,6 +772,16 @@ void CanopenMaster::send_sync() {
   for (auto& node : nodes_) {
     if (!node->status.pdos_expected) continue;
     if (!node->config.pdos.tpdo1.empty()) {
+      // Steady: answered since the last SYNC, yet owing as many as then (one that catches up owes fewer).
+      const bool steady = node->tpdo1_since_sync && node->tpdo1_unanswered_syncs > 0 &&
+                          node->tpdo1_unanswered_syncs >= node->owed_at_last_sync;
+      node->owed_at_last_sync = node->tpdo1_unanswered_syncs;
+      node->steady_owed_syncs = steady ? node->steady_owed_syncs + 1 : 0;
+      if (node->steady_owed_syncs >= kLostAnswerSyncs) {
+        node->tpdo1_unanswered_syncs = 0;  // lost, not owed: the next answer is this SYNC's
+        node->steady_owed_syncs = 0;
+      }
+      node->tpdo1_since_sync = false;
       node->tpdo1_unanswered_syncs = std::min(node->tpdo1_unanswered_syncs + 1, kMaxUnansweredSyncs);
     }
     node->tpdo1_owed = !node->config.pdos.tpdo1.empty();
@@ -835,6 +857,14 @@ void CanopenMaster::note_command(Node& node, NmtCommand command) {
   if (is_reset(command)) node.boot_up_expected = true;
 }
 
+// A node just started answers the SYNCs from now on: what it owed before is no answer to wait for.
+void CanopenMaster::forget_owed_answers(Node& node) {
+  node.tpdo1_unanswered_syncs = 0;
+  node.owed_at_last_sync = 0;
+  node.steady_owed_syncs = 0;
+  node.tpdo1_since_sync = false;
+}
+
 void CanopenMaster::nmt(NmtCommand command, NodeId node) {
   Node& n = at(node);
   send(canopen::encode_nmt(command, node));
@@ -843,6 +873,7 @@ void CanopenMaster::nmt(NmtCommand command, NodeId node) {
     n.status.pdos_expected = n.status.setup == NodeSetup::configured;
     n.tpdo2_phase.reset();  // the node counts SYNCs anew
     n.tpdo1_since_start = false;
+    forget_owed_answers(n);
   } else if (stops_pdos(command)) {
     n.status.pdos_expected = false;
     n.tpdo1_owed = n.tpdo2_owed = false;
@@ -857,6 +888,7 @@ void CanopenMaster::nmt_all(NmtCommand command) {
       n->status.pdos_expected = n->status.setup == NodeSetup::configured;
       n->tpdo2_phase.reset();
       n->tpdo1_since_start = false;
+      forget_owed_answers(*n);
     } else {
       n->status.pdos_expected = false;
       n->tpdo1_owed = n->tpdo2_owed = false;

@@ -277,6 +277,7 @@ class CanopenMaster {
   bool handle_foreign(const can::CanFrame& frame, const canopen::CobIdInfo& info, Node* node);
   void handle_heartbeat(Node& node, const can::CanFrame& frame);
   void judge_nmt_state(Node& node, std::optional<canopen::NmtState> state);
+  void forget_owed_answers(Node& node);
   void check_duplicate_heartbeat(Node& node, canopen::NmtState state, std::chrono::nanoseconds now);
   void note_command(Node& node, canopen::NmtCommand command);
   void handle_emcy(Node& node, const can::CanFrame& frame);

@@ -64,7 +64,7 @@ TEST(CheckDaemonOnly, ARunThatLostPartOfItsRecordingFailsAndTheCheckAgrees) {
 }
 
 // What the daemon writes when it cannot read its samples.csv back (bench/run/acceptance.cpp): the checks
-// from the recording left out (drive temperatures, stance force, the model check), the motor duty ones
+// from the recording left out (drive temperatures, stance force, late TPDOs, the model check), the motor duty ones
 // failed at 0, recording_judged failed. Made here from a whole run's summary.json, since no real
 // condition makes a readable samples.csv unreadable to the daemon alone.
 void as_a_daemon_that_could_not_judge_its_recording(const fs::path& summary_path) {
@@ -72,7 +72,7 @@ void as_a_daemon_that_could_not_judge_its_recording(const fs::path& summary_path
   nlohmann::json kept = nlohmann::json::array();
   for (nlohmann::json c : summary["verdict"]["checks"]) {
     const std::string name = c["name"];
-    if (name.starts_with("drive_temperature_") || name == "stance_force_peak" || name == "model_check_coverage" ||
+    if (name.starts_with("drive_temperature_") || name == "stance_force_peak" || name == "model_check_coverage" || name == "late_tpdos" ||
         name.starts_with("torque_residual_")) {
       continue;
     }

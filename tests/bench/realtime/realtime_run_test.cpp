@@ -1,9 +1,10 @@
 // `legbench run` in real time on the embedded emulator: a short run (one gait cycle, about 4 s) goes
 // through every phase and passes every check that is about the leg — completion, following error,
 // faults, the model check, motor duty, stance force, telemetry. Only correctness is asserted: the
-// timing checks (wake-up latency p99.9, overruns) judge this host, which may be a loaded VM, so they
-// may fail without failing the test. ctest runs this executable alone (RUN_SERIAL), so that the
-// other tests do not starve the emulated drives of CPU.
+// timing checks (wake-up latency p99.9, overruns, late TPDOs) judge this host, which may be a loaded
+// VM, so they may fail without failing the test; and a host that stalls the emulated drives is their
+// lateness, not a drive fault (host_timed_drives.h): no safe stop. ctest runs this executable alone
+// (RUN_SERIAL), so that the other tests do not starve the emulated drives of CPU.
 
 #include <algorithm>
 #include <cmath>
@@ -136,7 +137,7 @@ TEST(RealTimeRun, AShortRunOnTheEmbeddedEmulatorIsCorrect) {
   ASSERT_FALSE(report.is_discarded()) << folder / "summary.json" << " is not JSON";
   EXPECT_EQ(report["mode"], "real-time");
   EXPECT_TRUE(report["stop"].is_null()) << report["stop"].dump();
-  const std::set<std::string> timing_checks{"wakeup_latency_p999", "overruns"};
+  const std::set<std::string> timing_checks{"wakeup_latency_p999", "overruns", "late_tpdos"};
   int checked = 0;
   for (const auto& check : report["verdict"]["checks"]) {
     const std::string name = check["name"];

@@ -53,6 +53,7 @@ TEST(Supervisor, EachCheckFindsItsOwnFault) {
       {[](CycleObservation& o) { o.drives[0].unexpected_nmt_state = 0x7F; }, StopReason::unexpected_nmt_state, 0},
       {[](CycleObservation& o) { o.drives[0].left_enabled_for = 1; }, StopReason::drive_left_enabled, 0},
       {[](CycleObservation& o) { o.drives[1].tpdo_length_pdo = 1; }, StopReason::tpdo_length, 1},
+      {[](CycleObservation& o) { o.drives[2].host_late = true; o.drives[2].cycles_since_tpdo = 250; }, StopReason::host_stall, 2},
   };
   for (const Case& c : cases) {
     CycleObservation o = nominal();
@@ -62,6 +63,35 @@ TEST(Supervisor, EachCheckFindsItsOwnFault) {
     EXPECT_EQ(finding.joint, c.joint) << to_string(c.reason);
     EXPECT_FALSE(describe(finding).empty());
   }
+}
+
+TEST(Supervisor, AHostLateEmulatedDriveIsNotBlamedUntilTheHostStallLimit) {
+  const SupervisorLimits limits = default_supervisor_limits();
+  CycleObservation o = nominal();
+  o.tracking = false;  // no reference that old: as the loop has it
+  o.drives[0].host_late = true;
+  o.drives[0].cycles_since_tpdo = limits.host_stall_cycles - 1;
+  o.drives[0].heartbeat_lost = true;
+  o.drives[0].duplicate = true;  // two heartbeats in the burst a stall held back
+  o.drives[0].duplicate_cob_id = 0x701;
+  EXPECT_FALSE(supervise(limits, o)) << describe(supervise(limits, o));
+  o.drives[0].cycles_since_tpdo = limits.host_stall_cycles;
+  const Finding stalled = supervise(limits, o);
+  EXPECT_EQ(stalled.reason, StopReason::host_stall);
+  EXPECT_NE(describe(stalled).find("this machine's timing"), std::string::npos) << describe(stalled);
+  // The same drive not host-late (a real bus; a drive that withholds its answers): as strict as ever.
+  o.drives[0].host_late = false;
+  o.drives[0].cycles_since_tpdo = limits.missing_tpdo_cycles;
+  o.drives[0].heartbeat_lost = false;
+  o.drives[0].duplicate = false;
+  EXPECT_EQ(supervise(limits, o).reason, StopReason::tpdo_missing);
+  o.drives[0].heartbeat_lost = true;
+  EXPECT_EQ(supervise(limits, o).reason, StopReason::heartbeat_lost);
+  // A duplicate by its TPDO1s (more answers than SYNCs) stops the run even when host-late.
+  o.drives[0].host_late = true;
+  o.drives[0].duplicate = true;
+  o.drives[0].duplicate_cob_id = 0x181;
+  EXPECT_EQ(supervise(limits, o).reason, StopReason::duplicate_node);
 }
 
 TEST(Supervisor, APositionBeforeHomingIsNoJointAngleAndNotJudgedAgainstTheHardLimits) {

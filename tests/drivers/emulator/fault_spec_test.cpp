@@ -34,11 +34,15 @@ TEST(FaultSpec, ParsesJointsNodesKindsAndTimes) {
   EXPECT_EQ(c.kind, FaultKind::over_temperature);
   const FaultSpec d = parse_fault_spec("3:bus-off=250@0.5");
   EXPECT_EQ(d.kind, FaultKind::bus_off);
-  EXPECT_EQ(d.bus_off_duration, std::chrono::milliseconds(250));
+  EXPECT_EQ(d.duration, std::chrono::milliseconds(250));
   EXPECT_EQ(d.at_s, 0.5);
-  EXPECT_EQ(parse_fault_spec("ankle_pf:bus-off").bus_off_duration, kDefaultBusOff);
+  EXPECT_EQ(parse_fault_spec("ankle_pf:bus-off").duration, kDefaultBusOff);
+  EXPECT_EQ(parse_fault_spec("knee:host-stall@1").duration, kDefaultHostStall);
+  EXPECT_EQ(parse_fault_spec("knee:host-stall=30@1").duration, std::chrono::milliseconds(30));
+  EXPECT_THROW(parse_fault_spec("knee:host-stall=10001"), FaultSpecError);
+  EXPECT_THROW(parse_fault_spec("knee:silent=5"), FaultSpecError);
   for (const char* kind : {"following-error", "heartbeat-loss", "rpdo-timeout", "over-current", "over-temperature",
-                           "silent", "bus-off"}) {
+                           "silent", "bus-off", "plant-divergence", "host-stall"}) {
     EXPECT_EQ(to_string(parse_fault_spec(std::string("127:") + kind).kind), kind);
   }
 }
@@ -55,7 +59,7 @@ TEST(FaultSpec, ErrorsNameTheSpecAndTheProblem) {
   EXPECT_EQ(error_of("128:silent").substr(0, 30), "fault spec '128:silent': '128'");
   EXPECT_EQ(error_of("knee:explode"),
             "fault spec 'knee:explode': unknown kind 'explode' (known: following-error, heartbeat-loss, "
-            "rpdo-timeout, over-current, over-temperature, silent, bus-off[=ms], plant-divergence)");
+            "rpdo-timeout, over-current, over-temperature, silent, bus-off[=ms], plant-divergence, host-stall[=ms])");
   EXPECT_EQ(error_of("knee:silent@"), "fault spec 'knee:silent@': time '' after '@' is not a number of seconds 0..86400");
   EXPECT_EQ(error_of("knee:silent@-1"),
             "fault spec 'knee:silent@-1': time '-1' after '@' is not a number of seconds 0..86400");
@@ -69,7 +73,7 @@ TEST(FaultSpec, ErrorsNameTheSpecAndTheProblem) {
   EXPECT_EQ(error_of("knee:silent@86400.5"),
             "fault spec 'knee:silent@86400.5': time '86400.5' after '@' is not a number of seconds 0..86400");
   EXPECT_EQ(parse_fault_spec("knee:silent@86400").at_s, 86400.0);
-  EXPECT_EQ(error_of("knee:silent=5"), "fault spec 'knee:silent=5': only bus-off takes a value ('=ms'), not silent");
+  EXPECT_EQ(error_of("knee:silent=5"), "fault spec 'knee:silent=5': only bus-off and host-stall take a value ('=ms'), not silent");
   EXPECT_EQ(error_of("knee:bus-off=0"),
             "fault spec 'knee:bus-off=0': bus-off duration '0' is not a whole number of milliseconds 1..3600000");
   EXPECT_EQ(error_of("knee:bus-off=1.5").substr(0, 40), "fault spec 'knee:bus-off=1.5': bus-off d");

@@ -37,3 +37,19 @@ target_compile_definitions(legbench_bench PUBLIC LEGBENCH_VERSION="${PROJECT_VER
 add_executable(legbench_cli main.cpp)
 set_target_properties(legbench_cli PROPERTIES OUTPUT_NAME legbench RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(legbench_cli PRIVATE legbench_bench legbench_warnings)
+
+# The manual pages, build/man/legbench.1 and legbench-COMMAND[-SUBCOMMAND].1, written from the CLI's
+# own --help by help2man (cmake/man_pages.cmake): the help text is the one source of the manual.
+# Read one with `man -l build/man/legbench-run.1`; tests/docs/man_pages_test.cpp renders each.
+find_program(HELP2MAN help2man)
+if(HELP2MAN)
+  add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/man/legbench.1
+                     COMMAND ${CMAKE_COMMAND} -DLEGBENCH=$<TARGET_FILE:legbench_cli> -DHELP2MAN=${HELP2MAN}
+                             -DOUT=${PROJECT_BINARY_DIR}/man -DVERSION=${PROJECT_VERSION}
+                             -P ${PROJECT_SOURCE_DIR}/cmake/man_pages.cmake
+                     DEPENDS legbench_cli ${PROJECT_SOURCE_DIR}/cmake/man_pages.cmake
+                     COMMENT "Writing the manual pages from legbench --help (help2man)" VERBATIM)
+  add_custom_target(man ALL DEPENDS ${PROJECT_BINARY_DIR}/man/legbench.1)
+else()
+  message(WARNING "help2man not found: no manual pages are built (./legbench installs it)")
+endif()

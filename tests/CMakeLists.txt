@@ -93,6 +93,15 @@ if(TARGET legbench_hip)
 endif()
 
 legbench_test_folder(idl_tests idl legbench_idl)
+
+# The documentation: the links of README.md and docs/, and the manual pages the build writes.
+legbench_test_folder(docs_tests docs)
+target_compile_definitions(docs_tests PRIVATE LEGBENCH_MAN_DIR="${PROJECT_BINARY_DIR}/man")
+if(TARGET man)
+  add_dependencies(docs_tests man)
+else()
+  target_compile_definitions(docs_tests PRIVATE LEGBENCH_NO_HELP2MAN=1)
+endif()
 # A subscriber legbench did not write (Cyclone's C API and the IDL's types only), in a process of its
 # own, for the tests of what every DDS reader receives (tests/bench/dds_readers_test.cpp).
 find_package(CycloneDDS REQUIRED)

@@ -1,6 +1,6 @@
 #pragma once
 // Every parameter of the leg model, with the defaults fixed by the project's reading of the paper
-// (summarised in README.md, "Model conventions"). SI units throughout.
+// (docs/plant-model.md). SI units throughout.
 
 #include <array>
 #include <optional>

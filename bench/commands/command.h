@@ -6,7 +6,7 @@
 
 namespace legbench::commands {
 
-// Exit codes shared by every command (README.md, "Exit codes").
+// Exit codes shared by every command (docs/commands.md, "Exit codes").
 enum ExitCode : int {
   kExitOk = 0,
   kExitAcceptanceFailed = 1,

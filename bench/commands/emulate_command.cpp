@@ -171,7 +171,7 @@ int run_emulate(const EmulateOptions& options) {
   if (!options.scenario.empty()) scenario = config::load_scenario(options.scenario);  // ConfigError: exit 2 in main
   const plant::LegParameters leg = scenario ? scenario->parameters : plant::LegParameters{};
   // The home pose (all 0): a daemon on this bus homes the drives there, as on a real bench whose leg is
-  // set to it before a run (README, "Home pose"); the daemon then ramps the leg to the start pose.
+  // set to it before a run (docs/run.md, "Home pose"); the daemon then ramps the leg to the start pose.
   emulated.start_q = plant::JointVector::Zero();
   emulated.on_event = log_event;
   emulated.on_message = [](std::string_view text) { spdlog::info("{}", text); };

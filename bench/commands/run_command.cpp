@@ -262,7 +262,7 @@ void recording_losses_into(bench::RunStatistics& statistics, const bench::RunRec
 }
 
 // A run the bench refused before any drive was enabled (exit 2: bus load, identity, a drive that does
-// not boot) moved nothing: its folder goes, as the README promises; a run that got further keeps it.
+// not boot) moved nothing: its folder goes, as docs/run.md promises; a run that got further keeps it.
 bool refused_before_enable(const bench::LoopOutcome& outcome) {
   if (outcome.setup_error.empty()) return false;
   return std::none_of(outcome.phases.begin(), outcome.phases.end(), [](const bench::PhaseSpan& p) {
@@ -679,7 +679,7 @@ void register_run_command(CLI::App& app, CommandContext& context) {
       "\n"
       "Phases: connect, configure, home, enable, ramp, gait, rest, disable, report. Each joint's drive runs\n"
       "csp, or the mode the scenario's control block picks (csv, cst: the daemon then closes the position\n"
-      "loop; README, Control modes). The run folder holds\n"
+      "loop; docs/scenarios.md, Control modes). The run folder holds\n"
       "scenario.yaml, samples.csv, events.log, bus.log (candump), model_check.csv, the figures (PNG),\n"
       "summary.json, report.md and report.html (self-contained); by default under runs/<UTC time>-<scenario>/.\n"
       "Exit status: 0 pass, 1 the run completed but failed a check, 2 bad input or a configuration the bench\n"

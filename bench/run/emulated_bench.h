@@ -8,7 +8,7 @@
 // One piece for both emulated benches, so that they are the same bench: the embedded one (EmbeddedBench,
 // in the daemon's process) and `legbench emulate` (a process of its own, on any bus). What differs between
 // them is given here: where the leg stands at power-on (the embedded leg in the scenario's start pose, an
-// external one in the home pose; README, "Home pose"), the contact feed (in-process only) and the logs.
+// external one in the home pose; docs/run.md, "Home pose"), the contact feed (in-process only) and the logs.
 
 #include <functional>
 #include <memory>

@@ -1,7 +1,7 @@
 #pragma once
 // TemperaturePoll: each drive's motor (winding) temperature, 3201h:02 (cia402/objects.h, epos4), read by
 // SDO at a low rate while the run goes on. An EPOS4 has no temperature in the legbench PDOs, and a PDO
-// for it does not fit the SYNC cycle's bus-load budget (README, "Default PDO mapping and bus load"), so
+// for it does not fit the SYNC cycle's bus-load budget (docs/drives.md, "Default PDO mapping and bus load"), so
 // the loop reads it through the master's SDO queue without ever waiting for it:
 //
 //   - one read in flight on the whole bus at a time, the drives in turn: at 2 ms and the default 0.5 s

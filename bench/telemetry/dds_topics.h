@@ -17,7 +17,7 @@
 // - Every reader gets every sample: the stream topics (JointState, DriveStatus, Contact, up to
 //   500 Hz each) are transient-local too, and keep their last 2000 samples per run (4 s at 500 Hz)
 //   for a reader that matches late — one started before the daemon, whose discovery completes after
-//   the first samples, or one that joins up to 1 s into a run (README, "Telemetry"). A reader must
+//   the first samples, or one that joins up to 1 s into a run (docs/telemetry.md). A reader must
 //   ask for transient-local durability to get them (legbench record and the dashboard do).
 // - The stream writers keep all unacknowledged samples (keep-all), so a matched reliable reader is
 //   never overtaken silently: when it falls behind, Cyclone throttles the writer; a write that waits

@@ -21,7 +21,7 @@
 
 namespace legbench::telemetry {
 
-inline constexpr std::size_t kJointCount = 3;  // knee, ankle_pf, ankle_ie (README, "Joints")
+inline constexpr std::size_t kJointCount = 3;  // knee, ankle_pf, ankle_ie (docs/plant-model.md, "Joints")
 
 // Text of at most N-1 bytes, always NUL-terminated (the DDS strings point into it). Longer input is
 // cut at N-1 bytes: telemetry must not fail on a long message.

@@ -116,7 +116,7 @@ struct MasterConfig {
   // before motion, and the figures then match canopen::legbench_default_config (3 drives at 2 ms:
   // worst cycle 66.75 %); with an allowance one SDO frame may block the SYNC burst (70.25 % then).
   // Low-rate reads while the leg moves (the bench's temperature reads, 12 frames/s) are not counted
-  // when each request is sent right after the SYNC (start_sdo), where it cannot block one (README).
+  // when each request is sent right after the SYNC (start_sdo), where it cannot block one (docs/drives.md).
   std::uint32_t sdo_frames_per_s_allowance = 0;
   canopen::SdoClientOptions sdo{};
   std::size_t sdo_queue_capacity = 128;  // per node

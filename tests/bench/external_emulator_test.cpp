@@ -4,7 +4,7 @@
 // runs it; the figures compared are the run's summary.json.
 //
 // What may differ, and so the tolerances: the external leg stands in the home pose and is ramped to the
-// start pose before the gait (README, "Home pose"), where the embedded one stands in it already, so the
+// start pose before the gait (docs/run.md, "Home pose"), where the embedded one stands in it already, so the
 // gait starts with other integrator states and warmer windings (the motor duty and temperatures, over
 // the whole run, differ; they are not compared); and the external bench has no hip encoder or force
 // plate on its bus, so its model check takes the scenario's hip path (a ground scenario has no model

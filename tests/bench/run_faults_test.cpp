@@ -490,14 +490,14 @@ TEST_F(RunBadInput, ABenchFileWithABadValueNamesTheFileTheLineAndTheField) {
 }
 
 TEST_F(RunBadInput, ABusLoadOverBudgetIsRefusedWithTheCalculatorsExplanation) {
-  // 1 ms SYNC: 94.9 % of the bus, a cycle of 127 % (README, "Default PDO mapping and bus load").
+  // 1 ms SYNC: 94.9 % of the bus, a cycle of 127 % (docs/drives.md, "Default PDO mapping and bus load").
   const std::string file = dir_.write("bench.yaml", "sync_period_ms: 1\n");
   const CliRun result = run(std::string(kScenario) + " --lockstep --config " + shell_quote(file));
   EXPECT_EQ(result.exit_code, 2) << result.err;
   EXPECT_NE(result.err.find("bus load"), std::string::npos) << result.err;
   EXPECT_TRUE(std::regex_search(result.err, std::regex(R"([0-9]+(\.[0-9]+)? ?%)"))) << "no percent figure in\n" << result.err;
   // The check runs in the configure phase, after the run folder is made; a run refused before any drive
-  // was enabled moved nothing, and its folder goes (README: a refused run leaves none).
+  // was enabled moved nothing, and its folder goes (docs/run.md: a refused run leaves none).
   EXPECT_TRUE(run_folders(out()).empty());
 }
 

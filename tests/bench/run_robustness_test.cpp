@@ -124,7 +124,7 @@ TEST_F(RunRobustness, ARunTheBusLoadCheckRefusesLeavesNoFolder) {
   const CliRun run = legbench::test::run_legbench(run_args(" --quiet --config " + shell_quote(bench)), dir_.dir());
   EXPECT_EQ(run.exit_code, 2) << run.err;
   EXPECT_NE(run.err.find("bus load"), std::string::npos) << run.err;
-  EXPECT_TRUE(run_folders(out()).empty()) << "a refused run leaves no folder (README)";
+  EXPECT_TRUE(run_folders(out()).empty()) << "a refused run leaves no folder (docs/run.md)";
 }
 
 TEST_F(RunRobustness, ADriveSilentFromTheStartIsRefusedAndLeavesNoFolder) {

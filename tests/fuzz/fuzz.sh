@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds and runs the libFuzzer targets of tests/fuzz (see README.md, "Fuzzing").
+# Builds and runs the libFuzzer targets of tests/fuzz (see docs/testing.md, "Fuzzing").
 #
 #   fuzz.sh build FUZZ_BUILD_DIR [CMAKE_ARGS...]      configure (clang-14) and build every target
 #   fuzz.sh list FUZZ_BUILD_DIR                       the targets' names

@@ -41,7 +41,7 @@ using namespace std::chrono_literals;
 constexpr auto kPageTimeout = 60s;      // for the page to show something it has been sent
 constexpr auto kStartTimeout = 60s;     // for the dashboard and Chromium to be up
 constexpr int kRunTimeoutS = 240;       // a lockstep run's bound (timeout(1)), under ctest's 300 s
-constexpr int kWidth = 1400, kHeight = 1300;  // the README's screenshot
+constexpr int kWidth = 1400, kHeight = 1300;  // the screenshot of README.md and docs/dashboard.md
 
 // The phases of a run in order (bench/run/run_phase.h), then the page's own 'done' for the verdict.
 const std::vector<std::string> kPhaseOrder = {"connect", "configure", "home",    "enable", "ramp",

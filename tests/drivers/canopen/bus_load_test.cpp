@@ -325,7 +325,7 @@ TEST(BusLoad, HigherPriorityFramesInterfereAndOneLowerPriorityFrameBlocks) {
   EXPECT_EQ(sdo_report.worst_cycle_bits, 1270U + hand_bits(2));
 }
 
-// Why legbench reads neither the following error 60F4h nor the temperature 3201h:02 in a PDO (README,
+// Why legbench reads neither the following error 60F4h nor the temperature 3201h:02 in a PDO (docs/drives.md,
 // "Default PDO mapping and bus load"), and what its low-rate SDO reads of the temperature cost.
 TEST(BusLoad, WhatTheDrivesOwnFollowingErrorAndTemperatureWouldCost) {
   // A synchronous TPDO3 with 60F4h (i32) on each drive, every SYNC or every Nth: the worst cycle carries

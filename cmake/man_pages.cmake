@@ -9,6 +9,8 @@ foreach(var LEGBENCH HELP2MAN OUT VERSION)
     message(FATAL_ERROR "man_pages.cmake: -D${var}=... is required")
   endif()
 endforeach()
+# In a sanitizer build (LEGBENCH_SANITIZE) the CLI's --help must not fail the build on a leak report.
+set(ENV{ASAN_OPTIONS} "detect_leaks=0")
 file(MAKE_DIRECTORY ${OUT})
 file(GLOB old_pages ${OUT}/*.1)
 if(old_pages)

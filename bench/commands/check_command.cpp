@@ -25,12 +25,14 @@
 #include "bench/run/events_log.h"
 #include "bench/run/judge_recording.h"
 #include "bench/run/samples_table.h"
+#include "bench/run/verdict_text.h"
 
 namespace legbench::commands {
 
 namespace {
 
 namespace fs = std::filesystem;
+using telemetry::CheckState;
 
 // Only `legbench check` answers this, so it is not among the shared exit codes of command.h.
 constexpr int kExitDisagreesWithDaemon = 4;
@@ -68,7 +70,7 @@ const DaemonCheck* daemon_check(const DaemonVerdict& daemon, std::string_view na
 // judged its recording.
 bool take_daemon_only_facts(bench::RunStatistics& statistics, const DaemonVerdict& daemon, std::vector<std::string>& notes) {
   if (const DaemonCheck* complete = daemon_check(daemon, "recording_complete")) {
-    statistics.recording_write_failed = !complete->passed;
+    statistics.recording_write_failed = complete->state != CheckState::passed;
     statistics.recording_lost = complete->measured > 0.0 ? static_cast<std::uint64_t>(std::llround(complete->measured)) : 0;
     notes.push_back(fmt::format("recording_complete: the daemon's (its run folder lost {:.0f} items, which no recording "
                                 "can show): taken from its verdict",
@@ -79,6 +81,31 @@ bool take_daemon_only_facts(bench::RunStatistics& statistics, const DaemonVerdic
   notes.push_back("recording_judged: the daemon could not read its recording back to judge it (taken from its verdict); "
                   "the checks from the recording are left out here too, and judged below from it as it is now");
   return false;
+}
+
+// A daemon before the not-judged state (its file has no `state`) judged as passed or failed what it
+// had not measured (telemetry loss without DDS, a temperature never read as 0 degC): where this check
+// finds nothing to judge, the daemon's state is a note, not a difference.
+bool judged_by_an_older_daemon_only(const bench::AcceptanceCheck& mine, const DaemonCheck& theirs) {
+  return !mine.judged() && !theirs.stated && theirs.state != CheckState::not_judged;
+}
+
+// The daemon's verdict had it not judged what this check does not (judged_by_an_older_daemon_only).
+bool daemon_verdict_without_the_unmeasured(const bench::AcceptanceVerdict& here, const DaemonVerdict& daemon) {
+  std::vector<bench::AcceptanceCheck> as_now;
+  for (const DaemonCheck& theirs : daemon.checks) {
+    CheckState state = theirs.state;
+    for (const bench::AcceptanceCheck& mine : here.checks) {
+      if (mine.name == theirs.name && judged_by_an_older_daemon_only(mine, theirs)) state = CheckState::not_judged;
+    }
+    as_now.push_back({theirs.name, theirs.measured, theirs.limit, "", state});
+  }
+  return bench::verdict_passed(as_now);
+}
+
+std::size_t not_judged_by(const DaemonVerdict& daemon) {
+  return static_cast<std::size_t>(std::count_if(daemon.checks.begin(), daemon.checks.end(),
+                                                [](const DaemonCheck& c) { return c.state == CheckState::not_judged; }));
 }
 
 // Where this check and the daemon's verdict differ, one sentence each; `notes` gets what an older
@@ -99,11 +126,16 @@ std::vector<std::string> differences(const bench::AcceptanceVerdict& here, const
       }
       continue;
     }
-    if (theirs->passed != mine.passed) {
-      out.push_back(fmt::format("{}: {} here, {} by the daemon (measured {:.9g} here, {:.9g} by the daemon)", mine.name,
-                                mine.passed ? "ok" : "FAILED", theirs->passed ? "ok" : "FAILED", mine.measured,
-                                theirs->measured));
-    } else if (!same_measurement(mine.measured, theirs->measured)) {
+    if (judged_by_an_older_daemon_only(mine, *theirs)) {
+      notes.push_back(fmt::format("{}: not judged here (nothing measured); the recording's daemon predates the "
+                                  "not-judged state and said {} (measured {:.9g})",
+                                  mine.name, bench::check_state_text(theirs->state), theirs->measured));
+    } else if (theirs->state != mine.state) {
+      out.push_back(fmt::format("{}: {} here, {} by the daemon (measured {} here, {} by the daemon)", mine.name,
+                                bench::check_state_text(mine.state), bench::check_state_text(theirs->state),
+                                mine.judged() ? fmt::format("{:.9g}", mine.measured) : "nothing",
+                                theirs->state != CheckState::not_judged ? fmt::format("{:.9g}", theirs->measured) : "nothing"));
+    } else if (mine.judged() && !same_measurement(mine.measured, theirs->measured)) {
       out.push_back(fmt::format("{}: measured {:.9g} {} here, {:.9g} by the daemon", mine.name, mine.measured, mine.unit,
                                 theirs->measured));
     }
@@ -118,8 +150,13 @@ std::vector<std::string> differences(const bench::AcceptanceVerdict& here, const
     if (!judged_here) out.push_back(theirs.name + ": judged by the daemon, not here");
   }
   if (here.passed != daemon.passed) {
-    out.push_back(fmt::format("verdict: {} here, {} by the daemon", here.passed ? "PASS" : "FAIL",
-                              daemon.passed ? "PASS" : "FAIL"));
+    const std::string both = fmt::format("verdict: {} here, {} by the daemon", bench::verdict_text(here),
+                                         bench::verdict_text(daemon.passed, not_judged_by(daemon)));
+    if (daemon_verdict_without_the_unmeasured(here, daemon) == here.passed) {
+      notes.push_back(both + ", for checks it judged on nothing (an older daemon, see above)");
+    } else {
+      out.push_back(both);
+    }
   }
   return out;
 }
@@ -157,36 +194,37 @@ int run_check(const CheckOptions& options) {
   }
   const bench::RunFacts facts{.planned_gait_cycles = run.planned_gait_cycles,
                               .safe_stopped = run.safe_stopped.value_or(safe_stop_s.has_value()),
-                              .real_time = !run.lockstep};
+                              .real_time = !run.lockstep,
+                              .telemetry_published = run.telemetry_published};
   const bench::AcceptanceVerdict verdict = bench::evaluate_acceptance(scenario.acceptance, statistics, facts);
 
   const bool recording = run.kind == RecordedRunKind::dds_recording;
   std::printf("Check of %s (%s %s): %s\n", run.run_id.c_str(), recording ? "DDS recording" : "run folder",
-              run.dir.string().c_str(), verdict.passed ? "PASS" : "FAIL");
+              run.dir.string().c_str(), bench::verdict_text(verdict).c_str());
   std::printf("  scenario %s, %s, %zu rows, %zu events, model check over %zu rows\n", scenario.name.c_str(),
               run.lockstep ? "lockstep" : "real time", samples.rows(), events.size(), model.samples);
   if (safe_stop_s) std::printf("  SAFE STOP at %.6f s (the supervisor's event)\n", *safe_stop_s);
   for (const std::string& note : run.notes) std::printf("  note: %s\n", note.c_str());
   std::printf("\nChecks\n");
-  for (const bench::AcceptanceCheck& c : verdict.checks) {
-    // The daemon's summary's layout (bench/run/run_report.cpp, summary_text).
-    std::printf("  %-34s %12.6g %-8s limit %-10.6g %s\n", c.name.c_str(), c.measured, c.unit.c_str(), c.limit,
-                c.passed ? "ok" : "FAILED");
-  }
+  // The daemon's summary's layout (bench/run/run_report.cpp, summary_text).
+  const auto print_check = [](const bench::AcceptanceCheck& c) {
+    const std::string measured = c.judged() ? fmt::format("{:.6g}", c.measured) : "-";
+    std::printf("  %-34s %12s %-8s limit %-10.6g %s\n", c.name.c_str(), measured.c_str(), c.unit.c_str(), c.limit,
+                bench::check_state_text(c.state));
+  };
+  for (const bench::AcceptanceCheck& c : verdict.checks) print_check(c);
   if (!daemon_judged) {
     const bench::AcceptanceVerdict now = bench::evaluate_acceptance(scenario.acceptance, judged_now, facts);
-    std::printf("\nThe recording as it is now (the daemon could not judge it; not compared): %s\n", now.passed ? "PASS" : "FAIL");
-    for (const bench::AcceptanceCheck& c : now.checks) {
-      std::printf("  %-34s %12.6g %-8s limit %-10.6g %s\n", c.name.c_str(), c.measured, c.unit.c_str(), c.limit,
-                  c.passed ? "ok" : "FAILED");
-    }
+    std::printf("\nThe recording as it is now (the daemon could not judge it; not compared): %s\n",
+                bench::verdict_text(now).c_str());
+    for (const bench::AcceptanceCheck& c : now.checks) print_check(c);
   }
   const std::vector<std::string> found = differences(verdict, run.daemon, notes);
   std::printf("\n");
   for (const std::string& note : notes) std::printf("note: %s\n", note.c_str());
   if (found.empty()) {
     std::printf("agrees with the daemon (%zu checks, verdict %s, %s)\n", verdict.checks.size(),
-                run.daemon.passed ? "PASS" : "FAIL", run.daemon.file.string().c_str());
+                bench::verdict_text(verdict).c_str(), run.daemon.file.string().c_str());
   } else {
     std::printf("DISAGREES with the daemon (%s):\n", run.daemon.file.string().c_str());
     for (const std::string& difference : found) std::printf("  %s\n", difference.c_str());
@@ -223,7 +261,9 @@ void register_check_command(CLI::App& app, CommandContext& context) {
       "RunStatus (a recording) or the report (a run folder), telemetry loss from the seq gaps the recorder saw\n"
       "(a recording) or the report's count; what only the daemon knew of its recording, what its run folder lost\n"
       "(recording_complete) and that it could not read it back (recording_judged), from its verdict, noted. Then\n"
-      "the verdict, and check by check: the same pass/fail and the measured value within 1e-5 (relative) + 1e-6.\n"
+      "the verdict, and check by check: the same state (ok, FAILED, not judged) and the measured value within 1e-5\n"
+      "(relative) + 1e-6; a check not judged here that a daemon from before the not-judged state judged on nothing\n"
+      "is a note.\n"
       "Exit status: 0 the run passes and the daemon agrees; 1 the run fails and the daemon agrees; 2 bad\n"
       "input (a missing or malformed file, named); 4 the check disagrees with the daemon (the differences listed).");
   check->callback([options, &context] { context.exit_code = run_check(*options); });

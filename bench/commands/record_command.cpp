@@ -20,6 +20,7 @@
 #include "bench/commands/progress_line.h"
 #include "bench/commands/run_recording.h"
 #include "bench/commands/stop_signals.h"
+#include "bench/run/verdict_text.h"
 #include "bench/telemetry/cyclone_config.h"
 #include "bench/telemetry/dds_recorder.h"
 
@@ -176,7 +177,8 @@ int run_record(const RecordOptions& options) {
     for (const auto& [id, recording] : recordings.runs()) {
       const RecordingFigures& f = recording->figures();
       const std::string seq = f.first_seq ? fmt::format("seq {}..{}", *f.first_seq, *f.last_seq) : std::string("no JointState");
-      const std::string verdict = recording->passed() ? (*recording->passed() ? "PASS" : "FAIL") : "no verdict";
+      const std::string verdict =
+          recording->passed() ? bench::verdict_text(*recording->passed(), recording->not_judged()) : "no verdict";
       std::fprintf(stdout, "recorded %s into %s: %llu samples (%s, %llu gaps, %llu unpublished cycles), %llu events, "
                            "%llu RunStatus, verdict %s; stopped by %s\n",
                    id.c_str(), recording->dir().string().c_str(), static_cast<unsigned long long>(f.rows_written), seq.c_str(),

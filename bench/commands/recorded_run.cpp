@@ -9,6 +9,7 @@
 
 #include "bench/config/config_error.h"
 #include "bench/config/input_file.h"
+#include "bench/run/check_state_json.h"
 
 namespace legbench::commands {
 
@@ -50,8 +51,12 @@ DaemonVerdict read_verdict(const nlohmann::json& verdict, const fs::path& file) 
   out.passed = field<bool>(verdict, "passed", file);
   if (!verdict.contains("checks") || !verdict["checks"].is_array()) throw ConfigError(file.string() + ": no `checks` list");
   for (const nlohmann::json& c : verdict["checks"]) {
-    out.checks.push_back({field<std::string>(c, "name", file), field<double>(c, "measured", file),
-                          field<double>(c, "limit", file), field<bool>(c, "passed", file)});
+    DaemonCheck check{.name = field<std::string>(c, "name", file), .limit = field<double>(c, "limit", file),
+                      .state = bench::check_state_in_json(c), .stated = bench::has_check_state(c)};
+    if (!check.stated) field<bool>(c, "passed", file);  // an old file: `passed` it must have
+    // Not judged: measured null, nothing to compare.
+    if (check.state != telemetry::CheckState::not_judged) check.measured = field<double>(c, "measured", file);
+    out.checks.push_back(std::move(check));
   }
   return out;
 }
@@ -171,6 +176,10 @@ void load_run_folder(RecordedRun& run, const fs::path& report) {
   // The ring's overflows and the failed DDS writes (reports before write_errors have only the first).
   run.telemetry_loss = field<std::uint64_t>(json["telemetry"], "overflows", report) +
                        json["telemetry"].value("write_errors", std::uint64_t{0});
+  // Before `published`: a daemon with a DDS writer counted every topic in `written`, one --no-dds none.
+  const nlohmann::json& telemetry = json["telemetry"];
+  const bool any_written = telemetry.contains("written") && telemetry["written"].is_object() && !telemetry["written"].empty();
+  run.telemetry_published = telemetry.contains("published") ? field<bool>(telemetry, "published", report) : any_written;
 }
 
 bool has_samples(const fs::path& dir) { return fs::is_regular_file(dir / "samples.csv"); }

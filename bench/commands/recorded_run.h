@@ -18,13 +18,18 @@
 #include <string>
 #include <vector>
 
+#include "bench/telemetry/check_state.h"
+
 namespace legbench::commands {
 
 struct DaemonCheck {
   std::string name;
-  double measured = 0.0;
+  double measured = 0.0;  // 0 when not judged (null in the file)
   double limit = 0.0;
-  bool passed = false;
+  telemetry::CheckState state = telemetry::CheckState::failed;
+  // The file says its state ("state"); a daemon before the not-judged state wrote only `passed`, and
+  // judged as passed or failed what it had not measured (bench/commands/check_command.cpp allows for it).
+  bool stated = false;
 };
 
 struct DaemonVerdict {
@@ -49,6 +54,9 @@ struct RecordedRun {
   std::uint64_t overruns = 0;
   double wakeup_latency_p999_us = 0.0;
   std::uint64_t telemetry_loss = 0;
+  // A DDS writer ran: a recording always (it came over DDS); a run folder unless --no-dds (its
+  // telemetry.published, or in a report from before it, whether any topic was written).
+  bool telemetry_published = true;
   std::vector<std::string> notes;  // what the reader of the check should know, one sentence each
 };
 

@@ -52,6 +52,7 @@
 #include "bench/run/samples_table.h"
 #include "bench/run/run_recorder.h"
 #include "bench/run/run_report.h"
+#include "bench/run/verdict_text.h"
 #include "bench/telemetry/cyclone_config.h"
 #include "bench/telemetry/dds_publisher.h"
 #include "bench/telemetry/telemetry_queue.h"
@@ -509,13 +510,14 @@ int run_daemon(const RunOptions& options) {
   recording_losses_into(outcome.statistics, recorder, health);
   bench::RunFacts facts{.planned_gait_cycles = outcome.planned_gait_cycles,
                         .safe_stopped = outcome.stop.has_value() || !outcome.setup_error.empty(),
-                        .real_time = !options.lockstep};
+                        .real_time = !options.lockstep,
+                        .telemetry_published = publisher != nullptr};
   bench::AcceptanceVerdict verdict = bench::evaluate_acceptance(scenario.acceptance, outcome.statistics, facts);
   if (queue) {
     telemetry::AcceptanceResultSample result;
     result.passed = verdict.passed;
     for (const bench::AcceptanceCheck& check : verdict.checks) {
-      result.add({check.name, check.measured, check.limit, check.passed, check.unit});
+      result.add({check.name, check.measured, check.limit, check.state, check.unit});
     }
     queue->post(result);
   }
@@ -547,6 +549,7 @@ int run_daemon(const RunOptions& options) {
   summary.wakeup_latency = cycles.wakeup_latency;
   summary.compute_time = cycles.compute_time;
   summary.overruns = cycles.overruns;
+  summary.telemetry_published = publisher != nullptr;
   if (publisher) {
     const telemetry::DdsPublisherStats stats = publisher->stats();
     summary.telemetry_samples = stats.samples_written;
@@ -606,7 +609,7 @@ int run_daemon(const RunOptions& options) {
       return true;
     } catch (const std::exception& error) {
       std::fprintf(stderr, "legbench run: %s: the run's outcome is not on disk (verdict %s; %s)\n", error.what(),
-                   verdict.passed ? "PASS" : "FAIL", health.describe().empty() ? "nothing else lost" : health.describe().c_str());
+                   bench::verdict_text(verdict).c_str(), health.describe().empty() ? "nothing else lost" : health.describe().c_str());
       return false;
     }
   };
@@ -621,7 +624,7 @@ int run_daemon(const RunOptions& options) {
   }
   if (!options.quiet) std::fprintf(stdout, "%s", bench::summary_text(summary).c_str());
   if (health.failed()) spdlog::error("the run's recording is incomplete: {}", health.describe());
-  spdlog::info("run {}: {} ({})", run_id, verdict.passed ? "PASS" : "FAIL", (run_dir / "report.md").string());
+  spdlog::info("run {}: {} ({})", run_id, bench::verdict_text(verdict), (run_dir / "report.md").string());
 
   if (!outcome.setup_error.empty()) {
     spdlog::error("{}", outcome.setup_error);

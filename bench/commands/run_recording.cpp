@@ -200,16 +200,23 @@ void RunRecording::add(const telemetry::Received<telemetry::RunStatusSample>& st
 void RunRecording::add(const telemetry::Received<telemetry::AcceptanceResultSample>& result) {
   figures_.acceptance_result = true;
   passed_ = result.sample.passed;
+  not_judged_ = 0;
   nlohmann::json checks = nlohmann::json::array();
   for (std::uint32_t i = 0; i < result.sample.check_count; ++i) {
     const telemetry::AcceptanceCheckSample& c = result.sample.checks[i];
+    const bool judged = c.state != telemetry::CheckState::not_judged;
+    not_judged_ += judged ? 0 : 1;
+    // As summary.json has them (bench/run/run_report.cpp): measured null when not judged, `passed`
+    // for the readers before `state`.
     checks.push_back({{"name", std::string(c.name.view())},
-                      {"measured", c.measured},
+                      {"measured", judged ? nlohmann::json(c.measured) : nlohmann::json(nullptr)},
                       {"limit", c.limit},
                       {"unit", std::string(c.unit.view())},
-                      {"passed", c.passed}});
+                      {"state", std::string(telemetry::json_name(c.state))},
+                      {"passed", c.state == telemetry::CheckState::passed}});
   }
-  const nlohmann::json json = {{"run_id", run_id_}, {"passed", result.sample.passed}, {"checks", checks}};
+  const nlohmann::json json = {
+      {"run_id", run_id_}, {"passed", result.sample.passed}, {"not_judged", not_judged_}, {"checks", checks}};
   replace_file(dir_ / "acceptance.json", bench::json_text(json, 2) + "\n");
 }
 

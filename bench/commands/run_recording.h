@@ -6,7 +6,8 @@
 //                   compute time are not on DDS and read 0 (SamplesColumn)
 //   events.log      the Event topic, in the daemon's line format (bench/run/events_log.h)
 //   run_status.csv  every RunStatus
-//   acceptance.json the daemon's AcceptanceResult as it came: passed, and each check
+//   acceptance.json the daemon's AcceptanceResult as it came: passed, the checks not judged, and each
+//                   check with its state (passed, failed, not_judged)
 //   scenario.yaml   the scenario file's text, from RunInfo
 //   recording.json  what the recording holds and what it lost: the seq range, the JointStates that
 //                   never came (seq gaps) and the cycles the daemon never published (its ring dropped
@@ -103,6 +104,7 @@ class RunRecording {
   const RecordingFigures& figures() const { return figures_; }
   bool has_acceptance_result() const { return figures_.acceptance_result; }
   std::optional<bool> passed() const { return passed_; }
+  std::size_t not_judged() const { return not_judged_; }  // of the verdict's checks
 
  private:
   struct PendingRow {
@@ -131,6 +133,7 @@ class RunRecording {
   std::optional<std::uint64_t> last_written_seq_;
   std::optional<std::uint64_t> last_written_cycle_;
   std::optional<bool> passed_;
+  std::size_t not_judged_ = 0;
   std::optional<telemetry::RunInfoSample> run_info_;  // all but the scenario's text goes into recording.json
   RecordingFigures figures_;
   bool finished_ = false;

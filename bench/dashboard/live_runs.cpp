@@ -7,6 +7,7 @@
 
 #include "bench/dashboard/past_runs.h"
 #include "bench/dashboard/plot_streams.h"
+#include "bench/run/check_state_json.h"
 #include "bench/run/text_escaping.h"
 #include "bench/dashboard/sample_json.h"
 
@@ -207,6 +208,7 @@ json LiveRuns::summary() const {
       entry["cycles"] = r->status["cycles"];
     }
     entry["passed"] = r->acceptance.is_null() ? json() : r->acceptance["passed"];
+    entry["not_judged"] = r->acceptance.is_null() ? json() : json(bench::not_judged_in_json(r->acceptance["checks"]));
     entry["events"] = r->events.size();
     list.push_back(std::move(entry));
   }

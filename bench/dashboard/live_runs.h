@@ -10,7 +10,8 @@
 //    (RunStatus comes twice a second: a lockstep phase can be shorter)
 //   {"type":"series", "run", "stream": "joints"|"contact", "points": [{t: [first, last], n, min, max, last}]}
 //   {"type":"event", "run", "time_s", "severity": info|warning|fault, "source", "code", "text"}
-//   {"type":"acceptance", "run", "passed", "checks": [{name, measured, limit, passed}]}
+//   {"type":"acceptance", "run", "passed", "checks": [{name, measured, limit, unit, state}]}
+//    state "passed", "failed" or "not_judged" (bench/telemetry/check_state.h; measured is 0 then)
 //
 // A run's state: "live" while samples come, "ended" once its AcceptanceResult is in, "lost" when
 // nothing came for kSilenceForLost and there is no verdict (the daemon stopped or died). Series
@@ -53,7 +54,8 @@ class LiveRuns {
   // Everything a client that connects now needs, in order: each run, its status, events, recent
   // points and verdict.
   std::vector<FeedMessage> snapshot() const;
-  // [{run, bench, scenario, state, phase, cycle, cycles, passed}] for the API.
+  // [{run, bench, scenario, state, phase, cycle, cycles, passed, not_judged}] for the API (not_judged:
+  // how many of the verdict's checks were not judged; null, as passed, before the verdict).
   nlohmann::json summary() const;
   std::size_t live_count() const;
 

@@ -10,6 +10,7 @@
 #include "bench/dashboard/confined_directory.h"
 #include "bench/dashboard/envelope_bucket.h"
 #include "bench/dashboard/plot_streams.h"
+#include "bench/run/check_state_json.h"
 #include "bench/run/samples_table.h"
 
 namespace legbench::dashboard {
@@ -53,6 +54,7 @@ json list_entry(const std::string& folder, const json& summary) {
   entry["ended_utc"] = value_or<std::string>(summary, "ended_utc", "");
   const json verdict = summary.value("verdict", json::object());
   entry["passed"] = verdict.is_object() ? value_or<bool>(verdict, "passed", false) : false;
+  entry["not_judged"] = verdict.is_object() ? bench::not_judged_in_json(verdict.value("checks", json())) : 0;
   const json stop = summary.value("stop", json());
   entry["stop"] = stop.is_object() ? stop.value("reason", json()) : json();
   entry["lockstep"] = value_or<std::string>(summary, "mode", "") == "lockstep";

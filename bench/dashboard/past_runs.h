@@ -13,7 +13,8 @@
 namespace legbench::dashboard {
 
 // Every folder of `runs_dir` with a summary.json, newest first (the folder names start with the UTC
-// time): [{folder, run_id, scenario, bench, started_utc, ended_utc, passed, stop, lockstep, cycles}].
+// time): [{folder, run_id, scenario, bench, started_utc, ended_utc, passed, not_judged, stop, lockstep,
+// cycles}] (not_judged: how many checks of the verdict were not judged, bench/run/check_state_json.h).
 // A summary.json that cannot be read is listed with "error". No runs_dir: an empty list. Everything
 // is read through ConfinedDirectory (confined_directory.h): a symlinked run folder, or one whose
 // summary.json is a symlink, is not listed, as the file route would not serve it.

@@ -147,7 +147,7 @@ json to_json(const Received<telemetry::AcceptanceResultSample>& s) {
                       {"measured", c.measured},
                       {"limit", c.limit},
                       {"unit", std::string(c.unit.view())},
-                      {"passed", c.passed}});
+                      {"state", std::string(telemetry::json_name(c.state))}});
   }
   out["checks"] = std::move(checks);
   return out;
@@ -222,8 +222,9 @@ json json_schema(Topic topic) {
                           {"compute_time", latency_schema()},
                           {"overruns", integer()}});
     case Topic::acceptance_result: {
+      const json state = {{"type", "string"}, {"enum", {"passed", "failed", "not_judged"}}};
       const json check =
-          object_of({{"name", text()}, {"measured", number()}, {"limit", number()}, {"unit", text()}, {"passed", boolean()}});
+          object_of({{"name", text()}, {"measured", number()}, {"limit", number()}, {"unit", text()}, {"state", state}});
       return with_header({{"passed", boolean()}, {"checks", array_of(check)}});
     }
     case Topic::run_info:

@@ -1,12 +1,17 @@
 #pragma once
-// The verdict of a run: each acceptance check (name, measured, limit, unit, passed), from statistics
+// The verdict of a run: each acceptance check (name, measured, limit, unit, state), from statistics
 // the loop accumulates every cycle (RunStatistics::add: no allocation) and the limits of the scenario
-// (config::AcceptanceLimits). The run passes when every check passes; a run that ended in a safe stop
-// fails the "completed" check whatever else it measured.
+// (config::AcceptanceLimits). A check is passed, failed, or not judged (bench/telemetry/check_state.h):
+// not judged when the run measured nothing to judge it on (its `measured` is then 0 and means nothing;
+// the files write null). The run passes when no judged check failed: a not-judged check neither fails
+// it nor counts as a pass, and every output names how many were not judged ("PASS (2 checks not
+// judged)", verdict_text.h). A run that ended in a safe stop fails the "completed" check whatever else
+// it measured.
 //
 // Checks:
 //   completed                     gait cycles run / planned (1 = all)
-//   following_error_<joint>       max |target - actual| over the gait phase, deg (limit from the scenario)
+//   following_error_<joint>       max |target - actual| over the gait phase, deg (limit from the scenario);
+//                                 not judged when no gait cycle ran (a safe stop before the gait)
 //   current_<joint>               max |motor current|, A (only when the scenario sets current_max_A)
 //   torque_residual_rms_<joint>   RMS of (reported - model-predicted) drive torque over the gait, N m
 //   torque_residual_peak_<joint>  its largest |value|, N m
@@ -15,21 +20,26 @@
 //   model_check_coverage          rows the model check compared / rows of the gait, at least the
 //                                 scenario's minimum (only when the recording has gait rows, and for a
 //                                 scenario with a ground contact forces; not after a safe stop)
-//   motor_duty_<joint>            RMS motor torque over the run / max. continuous torque (recorded_statistics.h)
+//   motor_duty_<joint>            RMS motor torque over the run / max. continuous torque (recorded_statistics.h);
+//                                 not judged without a recorded row (or with an unreadable recording)
 //   drive_temperature_<joint>     the highest motor (winding) temperature the drive reported over the run
-//                                 (3201h:02 by SDO, bench/run/temperature_poll.h), degC; fails as "not
-//                                 read" (measured 0) when the drive never answered; only when the
+//                                 (3201h:02 by SDO, bench/run/temperature_poll.h), degC; not judged when
+//                                 the drive never answered (a firmware without 3201h:02, a run stopped
+//                                 before the first reading: the events say which); only when the
 //                                 recording has the temperature columns
 //   stance_force_peak             peak vertical ground force in the gait, N, within [min, max]
 //                                 (only when the recording has the contact forces)
 //   faults                        EMCY errors and drive faults seen (limit 0)
-//   overruns                      loop cycles that overran (real time; lockstep: always 0)
+//   overruns                      loop cycles that overran; not judged in lockstep (virtual time has no
+//                                 deadline to overrun: the count is 0 by construction)
 //   wakeup_latency_p999           us (real-time runs only)
-//   telemetry_loss                samples the DDS ring dropped
+//   telemetry_loss                samples the DDS ring dropped; not judged without a DDS writer (--no-dds)
 //   recording_judged              the checks taken from the recording (motor duty, drive temperature,
 //                                 stance force, the model check) could be computed; only when they could
-//                                 not (an unreadable samples.csv): FAILED, measured 0, and the motor duty
-//                                 checks with it, so that no check the run was owed is silently absent
+//                                 not (an unreadable samples.csv): FAILED, measured 0 (a fact of the run:
+//                                 its recording is unreadable, so the run cannot pass on it), and the motor
+//                                 duty checks not judged with it, so that no check the run was owed is
+//                                 silently absent
 //   recording_complete            rows, lines, frames and files of the run folder that could not be
 //                                 recorded (a full disk, a file-size limit, a full ring), limit 0; only
 //                                 when something was lost (recording_health.h)
@@ -41,6 +51,7 @@
 #include <vector>
 
 #include "bench/config/scenario.h"
+#include "bench/telemetry/check_state.h"
 #include "plant/leg_parameters.h"
 
 namespace legbench::bench {
@@ -55,6 +66,7 @@ struct RunStatistics {
   double wakeup_latency_p999_s = 0.0;
   // From the recording after the run (recorded_statistics.h).
   plant::JointVector motor_duty = plant::JointVector::Zero();
+  bool motor_duty_recorded = false;  // the recording had rows to take it from
   bool drive_temperature_recorded = false;
   std::array<std::optional<double>, plant::kJointCount> max_drive_temperature_C{};  // none: never read
   std::optional<double> peak_stance_force_N;
@@ -74,24 +86,35 @@ struct RunStatistics {
   void add_currents(const plant::JointVector& current_A) noexcept;
 };
 
+using telemetry::CheckState;
+
 struct AcceptanceCheck {
   std::string name;
-  double measured = 0.0;
+  double measured = 0.0;  // 0 when not judged
   double limit = 0.0;
   std::string unit;
-  bool passed = false;
+  CheckState state = CheckState::failed;
+
+  bool passed() const noexcept { return state == CheckState::passed; }
+  bool judged() const noexcept { return state != CheckState::not_judged; }
 };
 
 struct AcceptanceVerdict {
-  bool passed = false;
+  bool passed = false;  // no judged check failed
   std::vector<AcceptanceCheck> checks;
+
+  std::size_t not_judged() const noexcept;
 };
 
 struct RunFacts {
   std::uint64_t planned_gait_cycles = 0;
   bool safe_stopped = false;
-  bool real_time = false;  // lockstep runs have no wake-up latency to judge
+  bool real_time = false;            // lockstep runs have no wake-up latency or overruns to judge
+  bool telemetry_published = true;   // a DDS writer ran (not --no-dds): its losses can be judged
 };
+
+// The verdict of `checks`: passed when none of the judged ones failed.
+bool verdict_passed(const std::vector<AcceptanceCheck>& checks) noexcept;
 
 AcceptanceVerdict evaluate_acceptance(const config::AcceptanceLimits& limits, const RunStatistics& statistics,
                                       const RunFacts& facts);

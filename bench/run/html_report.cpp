@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/config/config_error.h"
+#include "bench/run/check_state_json.h"
 #include "bench/run/text_escaping.h"
+#include "bench/run/verdict_text.h"
 
 namespace legbench::bench {
 
@@ -62,6 +64,7 @@ table { border-collapse: collapse; margin: 0.5em 0 1em; }
 td, th { padding: 0.15em 0.7em; border-bottom: 1px solid #e4e4e4; text-align: left; }
 td.n { text-align: right; font-variant-numeric: tabular-nums; }
 tr.failed td { color: #c62828; font-weight: bold; }
+tr.not-judged td { color: #777; font-style: italic; }
 figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
 .fault { color: #c62828; font-weight: bold; } .warning { color: #b26a00; }
 pre { background: #f5f5f5; padding: 0.5em; overflow: auto; font-size: 12px; }
@@ -106,14 +109,15 @@ std::string html_report(const fs::path& run_dir) {
   const json& stop = field(s, "stop");
   const bool stopped = stop.is_object();
   const bool passed = field(verdict, "passed") == true && !stopped;
+  const std::string verdict_shown = verdict_text(passed, not_judged_in_json(field(verdict, "checks")));
   const std::string scenario = text_of(field(field(s, "scenario"), "name"));
   const std::string run_id = text_of(field(s, "run_id"));
 
   std::string h;
   h += "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
   h += "<title>" + escape("legbench report: " + run_id) + "</title>\n<style>" + std::string(kStyle) + "</style></head><body>\n";
-  h += "<h1>" + escape(scenario) + " <span id=\"verdict\" class=\"verdict " + (passed ? "pass\">PASS" : "fail\">FAIL") +
-       "</span></h1>\n";
+  h += "<h1>" + escape(scenario) + " <span id=\"verdict\" class=\"verdict " + (passed ? "pass\">" : "fail\">") +
+       escape(verdict_shown) + "</span></h1>\n";
   h += "<p>run <code>" + escape(run_id) + "</code> on bench <b>" + escape(text_of(field(s, "bench"))) + "</b>, " +
        escape(text_of(field(s, "mode"))) + ", " + escape(text_of(field(s, "started_utc"))) + " to " +
        escape(text_of(field(s, "ended_utc"))) + "; " + escape(text_of(field(s, "cycles"))) + " cycles, " +
@@ -125,11 +129,13 @@ std::string html_report(const fs::path& run_dir) {
 
   h += "<h2>Checks</h2>\n<table id=\"checks\"><tr><th>check</th><th>measured</th><th>limit</th><th>unit</th><th></th></tr>\n";
   for (const json& c : array_field(verdict, "checks")) {
-    const bool ok = field(c, "passed") == true;
-    h += std::string("<tr class=\"") + (ok ? "passed" : "failed") + "\"><td>" + escape(text_of(field(c, "name"))) +
-         "</td><td class=\"n\">" + escape(text_of(field(c, "measured"))) + "</td><td class=\"n\">" +
-         escape(text_of(field(c, "limit"))) + "</td><td>" + escape(text_of(field(c, "unit"))) + "</td><td>" +
-         (ok ? "✓" : "✗") + "</td></tr>\n";
+    const CheckState state = check_state_in_json(c);
+    const char* row = state == CheckState::passed ? "passed" : state == CheckState::failed ? "failed" : "not-judged";
+    const char* mark = state == CheckState::passed ? "✓" : state == CheckState::failed ? "✗" : "not judged";
+    const std::string measured = state == CheckState::not_judged ? "–" : text_of(field(c, "measured"));
+    h += std::string("<tr class=\"") + row + "\"><td>" + escape(text_of(field(c, "name"))) + "</td><td class=\"n\">" +
+         escape(measured) + "</td><td class=\"n\">" + escape(text_of(field(c, "limit"))) + "</td><td>" +
+         escape(text_of(field(c, "unit"))) + "</td><td>" + mark + "</td></tr>\n";
   }
   h += "</table>\n";
 

@@ -26,6 +26,7 @@ void add_recorded_statistics(RunStatistics& statistics, const SamplesTable& t, c
                              bool ground_contact) {
   const std::size_t n = t.rows();
   if (n == 0) return;
+  statistics.motor_duty_recorded = true;
   // From the torque the drive reports (6077h, a mean over each period, every SYNC), not from its current
   // (30D1h:02, one instant every 5th SYNC: it samples the current loop's ripple at a fixed point of the
   // control cycle, which biases its RMS either way by several amperes at a natural cadence).

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/run/text_escaping.h"
+#include "bench/run/verdict_text.h"
 
 namespace legbench::bench {
 
@@ -20,6 +21,15 @@ namespace {
 
 nlohmann::json latency_json(const LatencyFigures& f) {
   return {{"p50_us", f.p50_us}, {"p99_us", f.p99_us}, {"p999_us", f.p999_us}, {"max_us", f.max_us}};
+}
+
+// A check's measured value as the text and markdown tables show it: nothing for a check not judged
+// (its 0 is no measurement).
+std::string measured_text(const AcceptanceCheck& c, const char* format, const char* nothing) {
+  if (!c.judged()) return nothing;
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, c.measured);
+  return buffer;
 }
 
 std::string fixed(double value, int decimals) {
@@ -92,7 +102,7 @@ std::vector<std::pair<std::string, std::string>> run_versions() {
 
 std::string summary_text(const RunSummary& s) {
   std::string text;
-  text += "Run " + plain_line(s.run_id) + ": " + (s.verdict.passed ? "PASS" : "FAIL") + "\n";
+  text += "Run " + plain_line(s.run_id) + ": " + verdict_text(s.verdict) + "\n";
   text += "  scenario " + plain_line(s.scenario) + " (" + plain_line(s.scenario_source) + "), bench " + plain_line(s.bench) +
           ", bus " + plain_line(s.bus) + ", " +
           (s.lockstep ? "lockstep" : "real time") + "\n";
@@ -102,8 +112,8 @@ std::string summary_text(const RunSummary& s) {
   text += "\nChecks\n";
   for (const AcceptanceCheck& c : s.verdict.checks) {
     char line[256];
-    std::snprintf(line, sizeof line, "  %-34s %12.6g %-8s limit %-10.6g %s\n", c.name.c_str(), c.measured,
-                  c.unit.c_str(), c.limit, c.passed ? "ok" : "FAILED");
+    std::snprintf(line, sizeof line, "  %-34s %12s %-8s limit %-10.6g %s\n", c.name.c_str(),
+                  measured_text(c, "%.6g", "-").c_str(), c.unit.c_str(), c.limit, check_state_text(c.state));
     text += line;
   }
   text += "\nPhases\n";
@@ -139,7 +149,7 @@ std::string summary_text(const RunSummary& s) {
 
 std::string report_markdown(const RunSummary& s) {
   std::string md;
-  md += "# Run " + markdown_escaped(s.run_id) + ": " + (s.verdict.passed ? "PASS" : "FAIL") + "\n\n";
+  md += "# Run " + markdown_escaped(s.run_id) + ": " + verdict_text(s.verdict) + "\n\n";
   md += "Scenario **" + markdown_escaped(s.scenario) + "** (" + markdown_escaped(s.scenario_source) + "), bench **" +
         markdown_escaped(s.bench) + "**, bus " + markdown_escaped(s.bus) + ", " +
         (s.lockstep ? "lockstep (virtual time)" : "real time") + ".  \n";
@@ -152,8 +162,9 @@ std::string report_markdown(const RunSummary& s) {
   md += "## Checks\n\n| check | measured | limit | unit | result |\n|---|---:|---:|---|---|\n";
   for (const AcceptanceCheck& c : s.verdict.checks) {
     char line[256];
-    std::snprintf(line, sizeof line, "| %s | %.6g | %.6g | %s | %s |\n", c.name.c_str(), c.measured, c.limit, c.unit.c_str(),
-                  c.passed ? "ok" : "**FAILED**");
+    const char* result = c.state == CheckState::failed ? "**FAILED**" : c.judged() ? "ok" : "*not judged*";
+    std::snprintf(line, sizeof line, "| %s | %s | %.6g | %s | %s |\n", c.name.c_str(),
+                  measured_text(c, "%.6g", "—").c_str(), c.limit, c.unit.c_str(), result);
     md += line;
   }
   md += "\n## Figures\n\n";
@@ -202,7 +213,14 @@ std::string report_markdown(const RunSummary& s) {
 void write_summary_json(const std::filesystem::path& dir, const RunSummary& s) {
   nlohmann::json checks = nlohmann::json::array();
   for (const AcceptanceCheck& c : s.verdict.checks) {
-    checks.push_back({{"name", c.name}, {"measured", c.measured}, {"limit", c.limit}, {"unit", c.unit}, {"passed", c.passed}});
+    // `passed` kept for the readers before `state`: false for a check not judged, never a pass; measured
+    // null when nothing was measured.
+    checks.push_back({{"name", c.name},
+                      {"measured", c.judged() ? nlohmann::json(c.measured) : nlohmann::json(nullptr)},
+                      {"limit", c.limit},
+                      {"unit", c.unit},
+                      {"state", std::string(telemetry::json_name(c.state))},
+                      {"passed", c.passed()}});
   }
   nlohmann::json phases = nlohmann::json::array();
   for (const PhaseSpan& p : s.phases) {
@@ -234,13 +252,14 @@ void write_summary_json(const std::filesystem::path& dir, const RunSummary& s) {
       {"phases", phases},
       {"stop", s.stop_reason.empty() ? nlohmann::json(nullptr)
                                      : nlohmann::json{{"reason", s.stop_reason}, {"detail", s.stop_detail}}},
-      {"verdict", {{"passed", s.verdict.passed}, {"checks", checks}}},
+      {"verdict", {{"passed", s.verdict.passed}, {"not_judged", s.verdict.not_judged()}, {"checks", checks}}},
       {"loop",
        {{"wakeup_latency", latency_json(s.wakeup_latency)},
         {"compute_time", latency_json(s.compute_time)},
         {"overruns", s.overruns}}},
       {"telemetry",
-       {{"samples", s.telemetry_samples},
+       {{"published", s.telemetry_published},
+        {"samples", s.telemetry_samples},
         {"overflows", s.telemetry_overflows},
         {"write_errors", s.telemetry_write_errors},
         {"written", written}}},

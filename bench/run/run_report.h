@@ -46,6 +46,7 @@ struct RunSummary {
   LatencyFigures wakeup_latency;
   LatencyFigures compute_time;
   std::uint64_t overruns = 0;
+  bool telemetry_published = true;  // a DDS writer ran (not --no-dds); summary.json telemetry.published
   std::uint64_t telemetry_samples = 0;
   std::uint64_t telemetry_overflows = 0;     // samples the loop's ring dropped
   std::uint64_t telemetry_write_errors = 0;  // DDS writes that failed (a reader that did not keep up)

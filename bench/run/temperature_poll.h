@@ -16,7 +16,8 @@
 //     master aborts a read after its SDO timeout, 500 ms, and the drive is asked again in its turn);
 //   - a drive that refuses the read (an SDO abort from the drive: a firmware without 3201h:02) is not
 //     asked again: its temperature stays unknown (NaN), the master's event says why, and the acceptance
-//     check `drive_temperature_<joint>` fails as "not read" (bench/run/acceptance.h).
+//     check `drive_temperature_<joint>` is not judged (bench/run/acceptance.h), as for a run that ends
+//     before the first answer.
 // No allocation, no blocking (master::CanopenMaster: sdo_read without a callback, find_sdo_result).
 
 #include <array>

@@ -14,6 +14,25 @@ std::string_view text_of(const char* text) { return text == nullptr ? std::strin
 legbench_msg_LatencyStats to_msg(const LatencyStats& in) { return {in.p50_us, in.p99_us, in.p999_us, in.max_us}; }
 LatencyStats from_msg(const legbench_msg_LatencyStats& in) { return {in.p50_us, in.p99_us, in.p999_us, in.max_us}; }
 
+legbench_msg_CheckState to_msg(CheckState state) {
+  switch (state) {
+    case CheckState::passed: return legbench_msg_PASSED;
+    case CheckState::failed: return legbench_msg_FAILED;
+    case CheckState::not_judged: return legbench_msg_NOT_JUDGED;
+  }
+  return legbench_msg_FAILED;
+}
+
+// A value outside the enum (another writer's newer IDL, a damaged sample): failed, never a pass.
+CheckState from_msg(legbench_msg_CheckState state) {
+  switch (state) {
+    case legbench_msg_PASSED: return CheckState::passed;
+    case legbench_msg_FAILED: return CheckState::failed;
+    case legbench_msg_NOT_JUDGED: return CheckState::not_judged;
+  }
+  return CheckState::failed;
+}
+
 legbench_msg_Severity to_msg(Severity severity) {
   switch (severity) {
     case Severity::info: return legbench_msg_INFO;
@@ -108,7 +127,7 @@ void to_msg(const AcceptanceResultSample& in, const char* run_id, legbench_msg_A
   const std::uint32_t count = std::min<std::uint32_t>(in.check_count, kMaxAcceptanceChecks);
   for (std::uint32_t i = 0; i < count; ++i) {
     const AcceptanceCheckSample& c = in.checks[i];
-    checks[i] = {writable(c.name.c_str()), c.measured, c.limit, c.passed, writable(c.unit.c_str())};
+    checks[i] = {writable(c.name.c_str()), c.measured, c.limit, to_msg(c.state), writable(c.unit.c_str())};
   }
   out.run_id = writable(run_id);
   out.passed = in.passed;
@@ -198,7 +217,7 @@ AcceptanceResultSample from_msg(const legbench_msg_AcceptanceResult& in) {
   out.passed = in.passed;
   for (std::uint32_t i = 0; i < in.checks._length; ++i) {
     const legbench_msg_AcceptanceCheck& c = in.checks._buffer[i];
-    if (!out.add({FixedText<48>(text_of(c.name)), c.measured, c.limit, c.passed, FixedText<16>(text_of(c.unit))})) {
+    if (!out.add({FixedText<48>(text_of(c.name)), c.measured, c.limit, from_msg(c.state), FixedText<16>(text_of(c.unit))})) {
       break;  // marks it failed
     }
   }

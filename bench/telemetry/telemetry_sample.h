@@ -19,6 +19,8 @@
 #include <string_view>
 #include <variant>
 
+#include "bench/telemetry/check_state.h"
+
 namespace legbench::telemetry {
 
 inline constexpr std::size_t kJointCount = 3;  // knee, ankle_pf, ankle_ie (README, "Joints")
@@ -155,9 +157,9 @@ struct RunInfoSample {
 
 struct AcceptanceCheckSample {
   FixedText<48> name;
-  double measured = 0;
+  double measured = 0;  // 0 when not judged
   double limit = 0;
-  bool passed = false;
+  CheckState state = CheckState::failed;
   FixedText<16> unit;  // of measured and limit (bench::AcceptanceCheck::unit)
   friend bool operator==(const AcceptanceCheckSample&, const AcceptanceCheckSample&) = default;
 };

@@ -65,7 +65,7 @@ TEST(CheckDaemonOnly, ARunThatLostPartOfItsRecordingFailsAndTheCheckAgrees) {
 
 // What the daemon writes when it cannot read its samples.csv back (bench/run/acceptance.cpp): the checks
 // from the recording left out (drive temperatures, stance force, the model check), the motor duty ones
-// failed at 0, recording_judged failed. Made here from a whole run's summary.json, since no real
+// not judged (measured null), recording_judged failed. Made here from a whole run's summary.json, since no real
 // condition makes a readable samples.csv unreadable to the daemon alone.
 void as_a_daemon_that_could_not_judge_its_recording(const fs::path& summary_path) {
   nlohmann::json summary = nlohmann::json::parse(test::read_file(summary_path));
@@ -77,12 +77,14 @@ void as_a_daemon_that_could_not_judge_its_recording(const fs::path& summary_path
       continue;
     }
     if (name.starts_with("motor_duty_")) {
-      c["measured"] = 0.0;
+      c["measured"] = nullptr;
+      c["state"] = "not_judged";
       c["passed"] = false;
     }
     kept.push_back(c);
   }
-  kept.push_back({{"name", "recording_judged"}, {"measured", 0.0}, {"limit", 1.0}, {"unit", "fraction"}, {"passed", false}});
+  kept.push_back({{"name", "recording_judged"}, {"measured", 0.0}, {"limit", 1.0}, {"unit", "fraction"},
+                  {"state", "failed"}, {"passed", false}});
   summary["verdict"]["checks"] = kept;
   summary["verdict"]["passed"] = false;
   std::ofstream(summary_path) << summary.dump(2);

@@ -30,6 +30,14 @@
 
   const $ = (id) => document.getElementById(id);
   const fmt = (v, digits = 1) => (typeof v === 'number' && isFinite(v) ? v.toFixed(digits) : '–');
+  // A check's state (bench/telemetry/check_state.h): 'passed', 'failed' or 'not_judged'; a summary.json
+  // from before the state has only its boolean `passed`. Anything else is no pass.
+  const checkState = (c) => (c.state === 'passed' || c.state === 'failed' || c.state === 'not_judged' ? c.state
+    : c.state === undefined && c.passed === true ? 'passed' : 'failed');
+  // As every other output says it (bench/run/verdict_text.h): "PASS (2 checks not judged)".
+  const verdictText = (passed, notJudged) => (passed ? 'PASS' : 'FAIL') +
+    (notJudged > 0 ? ' (' + notJudged + (notJudged === 1 ? ' check' : ' checks') + ' not judged)' : '');
+  const notJudgedOf = (checks) => (checks || []).filter((c) => checkState(c) === 'not_judged').length;
 
   // ---- charts ---------------------------------------------------------------------------------
 
@@ -159,7 +167,7 @@
       runState.textContent = 'no run (the daemon stopped without a verdict)';
       runState.className = 'bad';
     } else if (run.state === 'ended' && run.acceptance) {
-      runState.textContent = 'ended: ' + (run.acceptance.passed ? 'PASS' : 'FAIL');
+      runState.textContent = 'ended: ' + verdictText(run.acceptance.passed, notJudgedOf(run.acceptance.checks));
       runState.className = run.acceptance.passed ? 'good' : 'bad';
     } else {
       runState.textContent = run.state;
@@ -213,13 +221,17 @@
       body.replaceChildren();
       return;
     }
-    verdict.textContent = acceptance.passed ? 'PASS' : 'FAIL';
+    verdict.textContent = verdictText(acceptance.passed, notJudgedOf(acceptance.checks));
     verdict.className = acceptance.passed ? 'pass' : 'fail';
     body.replaceChildren(...acceptance.checks.map((c) => {
       const tr = document.createElement('tr');
-      tr.className = c.passed ? 'passed' : 'failed';
+      const s = checkState(c);
+      tr.className = s === 'not_judged' ? 'not-judged' : s;
       const unit = c.unit ? ' ' + c.unit : '';
-      for (const text of [c.name, fmt(c.measured, 4) + unit, fmt(c.limit, 4) + unit, c.passed ? '✓' : '✗']) {
+      // A check not judged measured nothing: no number (the 0 it carries means nothing).
+      const measured = s === 'not_judged' ? '–' : fmt(c.measured, 4) + unit;
+      const mark = s === 'passed' ? '✓' : s === 'failed' ? '✗' : 'not judged';
+      for (const text of [c.name, measured, fmt(c.limit, 4) + unit, mark]) {
         const td = document.createElement('td');
         td.textContent = text;
         tr.appendChild(td);
@@ -405,7 +417,7 @@
         const a = document.createElement('a');
         a.href = '#past=' + encodeURIComponent(r.folder);
         a.dataset.folder = r.folder;
-        const verdict = r.error ? '?' : r.stop ? 'STOP ' + r.stop : r.passed ? 'PASS' : 'FAIL';
+        const verdict = r.error ? '?' : r.stop ? 'STOP ' + r.stop : verdictText(r.passed, r.not_judged || 0);
         a.textContent = r.folder + ' ';
         const v = document.createElement('span');
         v.textContent = verdict;

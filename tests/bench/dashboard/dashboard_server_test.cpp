@@ -52,7 +52,7 @@ telemetry::ReceivedBatch a_run(const std::string& run_id, int samples) {
   telemetry::Received<telemetry::AcceptanceResultSample> result;
   result.run_id = run_id;
   result.sample.passed = false;
-  result.sample.add({"following_error_knee", 0.7, 0.5, false, "deg"});
+  result.sample.add({"following_error_knee", 0.7, 0.5, telemetry::CheckState::failed, "deg"});
   batch.acceptance_results.push_back(result);
   return batch;
 }

@@ -46,15 +46,16 @@ TEST(Acceptance, EachLimitCanFailTheRun) {
   EXPECT_FALSE(v.passed);
   for (const char* failing : {"following_error_ankle_pf", "current_knee", "faults", "overruns", "telemetry_loss",
                               "wakeup_latency_p999"}) {
-    EXPECT_FALSE(check(v, failing).passed) << failing;
+    EXPECT_FALSE(check(v, failing).passed()) << failing;
   }
-  EXPECT_TRUE(check(v, "following_error_knee").passed);
-  EXPECT_TRUE(check(v, "completed").passed);
+  EXPECT_TRUE(check(v, "following_error_knee").passed());
+  EXPECT_TRUE(check(v, "completed").passed());
 }
 
 // The drives' winding temperatures (3201h:02): the highest against the limit, a drive never read is
-// not a pass, and a recording without the temperature columns has no such check.
-TEST(Acceptance, DriveTemperatureAgainstItsLimitAndNeverReadIsAFailure) {
+// not judged (neither a pass nor a failure, no made-up 0 degC), and a recording without the
+// temperature columns has no such check.
+TEST(Acceptance, DriveTemperatureAgainstItsLimitAndNeverReadIsNotJudged) {
   RunStatistics s;
   s.gait_cycles = 1;
   const RunFacts facts{.planned_gait_cycles = 1};
@@ -69,18 +70,77 @@ TEST(Acceptance, DriveTemperatureAgainstItsLimitAndNeverReadIsAFailure) {
   EXPECT_EQ(check(v, "drive_temperature_knee").measured, 31.5);
   EXPECT_EQ(check(v, "drive_temperature_knee").limit, 100.0);
   EXPECT_EQ(check(v, "drive_temperature_knee").unit, "degC");
-  EXPECT_TRUE(check(v, "drive_temperature_ankle_pf").passed) << "at the limit is within it";
+  EXPECT_TRUE(check(v, "drive_temperature_ankle_pf").passed()) << "at the limit is within it";
   AcceptanceLimits tight;
   tight.drive_temperature_max_C = {30.0, 100.0, 100.0};
   v = evaluate_acceptance(tight, s, facts);
   EXPECT_FALSE(v.passed);
-  EXPECT_FALSE(check(v, "drive_temperature_knee").passed);
-  EXPECT_TRUE(check(v, "drive_temperature_ankle_ie").passed);
+  EXPECT_FALSE(check(v, "drive_temperature_knee").passed());
+  EXPECT_TRUE(check(v, "drive_temperature_ankle_ie").passed());
   s.max_drive_temperature_C[2].reset();  // ankle_ie never answered
   v = evaluate_acceptance(AcceptanceLimits{}, s, facts);
+  EXPECT_EQ(check(v, "drive_temperature_ankle_ie").state, CheckState::not_judged);
+  EXPECT_EQ(check(v, "drive_temperature_knee").state, CheckState::passed);
+  EXPECT_TRUE(v.passed) << "a check not judged does not fail the run";
+  EXPECT_EQ(v.not_judged(), 1u + 3u + 1u) << "ankle_ie; the motor duty of a recording without rows; lockstep overruns";
+  // ... nor does it pass one: a judged failure beside it still fails the run.
+  v = evaluate_acceptance(tight, s, facts);
   EXPECT_FALSE(v.passed);
-  EXPECT_FALSE(check(v, "drive_temperature_ankle_ie").passed);
-  EXPECT_EQ(check(v, "drive_temperature_ankle_ie").measured, 0.0);
+  EXPECT_EQ(check(v, "drive_temperature_ankle_ie").state, CheckState::not_judged);
+}
+
+// Checks that measured nothing are not judged, with a measured 0 that means nothing: telemetry loss
+// without a DDS writer (--no-dds), overruns in lockstep (virtual time has no deadline), following
+// error when no gait cycle ran, the motor duty without a recorded row.
+TEST(Acceptance, WhatWasNotMeasuredIsNotJudged) {
+  RunStatistics s;
+  s.gait_cycles = 10;
+  s.motor_duty_recorded = true;
+  const AcceptanceVerdict dds = evaluate_acceptance(AcceptanceLimits{}, s, {.planned_gait_cycles = 10, .real_time = true});
+  EXPECT_EQ(check(dds, "telemetry_loss").state, CheckState::passed);
+  EXPECT_EQ(check(dds, "overruns").state, CheckState::passed);
+  EXPECT_EQ(dds.not_judged(), 0u);
+  EXPECT_TRUE(dds.passed);
+
+  const AcceptanceVerdict no_dds =
+      evaluate_acceptance(AcceptanceLimits{}, s, {.planned_gait_cycles = 10, .telemetry_published = false});
+  EXPECT_EQ(check(no_dds, "telemetry_loss").state, CheckState::not_judged);
+  EXPECT_EQ(check(no_dds, "overruns").state, CheckState::not_judged) << "lockstep";
+  EXPECT_EQ(check(no_dds, "following_error_knee").state, CheckState::passed);
+  EXPECT_EQ(check(no_dds, "motor_duty_knee").state, CheckState::passed);
+  EXPECT_EQ(no_dds.not_judged(), 2u);
+  EXPECT_TRUE(no_dds.passed);
+
+  RunStatistics stopped_before_gait;
+  const AcceptanceVerdict stopped =
+      evaluate_acceptance(AcceptanceLimits{}, stopped_before_gait, {.planned_gait_cycles = 10, .safe_stopped = true});
+  for (const char* name : {"following_error_knee", "following_error_ankle_pf", "following_error_ankle_ie",
+                           "motor_duty_knee", "motor_duty_ankle_pf", "motor_duty_ankle_ie"}) {
+    EXPECT_EQ(check(stopped, name).state, CheckState::not_judged) << name;
+    EXPECT_EQ(check(stopped, name).measured, 0.0) << name;
+  }
+  EXPECT_EQ(check(stopped, "completed").state, CheckState::failed);
+  EXPECT_FALSE(stopped.passed);
+}
+
+// An unreadable recording: recording_judged fails the run (a fact of it), the motor duty it could not
+// compute is not judged instead of a failed 0.
+TEST(Acceptance, AnUnreadableRecordingFailsRecordingJudgedAndLeavesTheMotorDutyNotJudged) {
+  RunStatistics s;
+  s.gait_cycles = 1;
+  s.motor_duty_recorded = true;
+  s.recording_unjudged = true;
+  const AcceptanceVerdict v = evaluate_acceptance(AcceptanceLimits{}, s, {.planned_gait_cycles = 1, .real_time = true});
+  EXPECT_EQ(check(v, "recording_judged").state, CheckState::failed);
+  EXPECT_EQ(check(v, "motor_duty_knee").state, CheckState::not_judged);
+  EXPECT_FALSE(v.passed);
+}
+
+TEST(Acceptance, AVerdictWithNothingJudgedIsNoPass) {
+  EXPECT_FALSE(verdict_passed({}));
+  EXPECT_FALSE(verdict_passed({{"telemetry_loss", 0.0, 0.0, "count", CheckState::not_judged}}));
+  EXPECT_TRUE(verdict_passed({{"telemetry_loss", 0.0, 0.0, "count", CheckState::not_judged},
+                              {"faults", 0.0, 0.0, "count", CheckState::passed}}));
 }
 
 TEST(Acceptance, ASafeStopFailsTheRun) {
@@ -88,7 +148,7 @@ TEST(Acceptance, ASafeStopFailsTheRun) {
   s.add_tracking(JointVector::Zero(), JointVector::Zero());
   const AcceptanceVerdict v = evaluate_acceptance(AcceptanceLimits{}, s, {.planned_gait_cycles = 1, .safe_stopped = true});
   EXPECT_FALSE(v.passed);
-  EXPECT_FALSE(check(v, "completed").passed);
+  EXPECT_FALSE(check(v, "completed").passed());
 }
 
 TEST(Acceptance, AModelCheckThatComparedTooFewRowsFailsInsteadOfVanishing) {
@@ -103,12 +163,12 @@ TEST(Acceptance, AModelCheckThatComparedTooFewRowsFailsInsteadOfVanishing) {
   s.model_check_coverage = 0.0;
   const AcceptanceVerdict nothing_compared = evaluate_acceptance(AcceptanceLimits{}, s, {.planned_gait_cycles = 100});
   EXPECT_FALSE(nothing_compared.passed);
-  EXPECT_FALSE(check(nothing_compared, "model_check_coverage").passed);
+  EXPECT_FALSE(check(nothing_compared, "model_check_coverage").passed());
   EXPECT_EQ(check(nothing_compared, "model_check_coverage").limit, 0.1);
   s.model_check_coverage = 0.45;
   s.model_checked = true;
   const AcceptanceVerdict covered = evaluate_acceptance(AcceptanceLimits{}, s, {.planned_gait_cycles = 100});
-  EXPECT_TRUE(check(covered, "model_check_coverage").passed);
+  EXPECT_TRUE(check(covered, "model_check_coverage").passed());
   EXPECT_TRUE(covered.passed);
   // A safe stop: `completed` fails the run, the coverage of its short gait is not judged.
   s.model_check_coverage = 0.01;

@@ -131,8 +131,9 @@ TEST(DdsPublisher, EveryTopicRoundTripsItsValues) {
   other_event.text = "ramp took 1.2 s";
   AcceptanceResultSample acceptance;
   acceptance.passed = false;
-  acceptance.add({"knee peak torque", 38.5, 40.0, true, "N m"});
-  acceptance.add({"wake-up latency p99", 260.0, 250.0, false, "us"});
+  acceptance.add({"knee peak torque", 38.5, 40.0, CheckState::passed, "N m"});
+  acceptance.add({"wake-up latency p99", 260.0, 250.0, CheckState::failed, "us"});
+  acceptance.add({"telemetry_loss", 0.0, 0.0, CheckState::not_judged, "count"});
 
   ASSERT_TRUE(queue.try_push(drives));
   ASSERT_TRUE(queue.try_push(contact));
@@ -157,6 +158,11 @@ TEST(DdsPublisher, EveryTopicRoundTripsItsValues) {
   EXPECT_EQ(recorder.acceptance_results()[0].sample, acceptance);
   EXPECT_EQ(recorder.acceptance_results()[0].sample.checks[1].name.view(), "wake-up latency p99");
   EXPECT_EQ(recorder.acceptance_results()[0].sample.checks[1].unit.view(), "us");
+  // Each of the three states crosses the wire as itself (the IDL's CheckState, not a boolean).
+  EXPECT_EQ(recorder.acceptance_results()[0].sample.check_count, 3u);
+  EXPECT_EQ(recorder.acceptance_results()[0].sample.checks[0].state, CheckState::passed);
+  EXPECT_EQ(recorder.acceptance_results()[0].sample.checks[1].state, CheckState::failed);
+  EXPECT_EQ(recorder.acceptance_results()[0].sample.checks[2].state, CheckState::not_judged);
   EXPECT_EQ(recorder.run_infos()[0].sample, run_info());
   EXPECT_FALSE(recorder.run_infos()[0].sample.scenario_yaml_truncated);
   // Written in this order by one thread: the source timestamps say so across topics.
@@ -189,7 +195,7 @@ TEST(DdsPublisher, LateJoinerGetsTheLatestRunStatusTheEventsTheAcceptanceResultA
   ASSERT_TRUE(queue.post(second));
   AcceptanceResultSample acceptance;
   acceptance.passed = true;
-  acceptance.add({"cycles completed", 10, 10, true, "count"});
+  acceptance.add({"cycles completed", 10, 10, CheckState::passed, "count"});
   ASSERT_TRUE(queue.post(acceptance));
   ASSERT_TRUE(queue.post(run_info()));
   ASSERT_EQ(publisher.drain_now(), 7u);

@@ -86,9 +86,9 @@ TEST(TelemetryText, CutsLongTextAndStaysTerminated) {
 TEST(TelemetryText, AcceptanceResultRefusesTooManyChecksAndFails) {
   AcceptanceResultSample result;
   result.passed = true;
-  for (std::size_t i = 0; i < kMaxAcceptanceChecks; ++i) ASSERT_TRUE(result.add({"c", 1, 2, true, "count"}));
+  for (std::size_t i = 0; i < kMaxAcceptanceChecks; ++i) ASSERT_TRUE(result.add({"c", 1, 2, CheckState::passed, "count"}));
   EXPECT_TRUE(result.passed);
-  EXPECT_FALSE(result.add({"one too many", 1, 2, true, "count"}));
+  EXPECT_FALSE(result.add({"one too many", 1, 2, CheckState::passed, "count"}));
   EXPECT_FALSE(result.passed);
   EXPECT_EQ(result.check_count, kMaxAcceptanceChecks);
 }

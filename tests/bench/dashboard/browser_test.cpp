@@ -89,6 +89,14 @@ constexpr const char* kAllChartsHavePoints =
 
 std::string js_string(const std::string& text) { return json(text).dump(); }
 
+// `verdict` ("PASS", "FAIL") as every output shows it for the run of `summary`: with the count of its
+// checks not judged, "PASS (1 check not judged)" (bench/run/verdict_text.h; a lockstep run has its
+// overruns not judged).
+std::string shown_verdict(const json& summary, const std::string& verdict) {
+  const std::size_t n = summary.value("verdict", json::object()).value("not_judged", std::size_t{0});
+  return n == 0 ? verdict : verdict + " (" + std::to_string(n) + (n == 1 ? " check" : " checks") + " not judged)";
+}
+
 // The verdict the past runs list shows for `folder` ("PASS", "STOP drive_fault", ...), null while
 // the folder is not listed.
 std::string listed_verdict(const std::string& folder) {
@@ -286,11 +294,16 @@ class Browser : public ::testing::Test {
   // The verdict box says `verdict` and the checks table has a row per check of the summary.
   void expect_verdict(const FinishedRun& run, const std::string& verdict) {
     const std::string css_class = verdict == "PASS" ? "pass" : "fail";
-    ASSERT_TRUE(eventually("document.querySelector('#verdict').textContent === '" + verdict +
-                           "' && document.querySelector('#verdict').className === '" + css_class + "'"));
+    ASSERT_TRUE(eventually("document.querySelector('#verdict').textContent === " + js_string(shown_verdict(run.summary, verdict)) +
+                           " && document.querySelector('#verdict').className === '" + css_class + "'"));
     const std::size_t checks = run.summary.value("verdict", json::object()).value("checks", json::array()).size();
     ASSERT_GT(checks, 0u) << "no checks in the summary: " << run.summary.dump().substr(0, 2000);
     EXPECT_TRUE(eventually("document.querySelectorAll('#checks tbody tr').length === " + std::to_string(checks)));
+    // A check not judged is its own row style, with no number measured and "not judged" for its mark.
+    const std::size_t not_judged = run.summary.value("verdict", json::object()).value("not_judged", std::size_t{0});
+    EXPECT_TRUE(eventually("[...document.querySelectorAll('#checks tbody tr.not-judged')].filter((tr) => "
+                           "tr.cells[1].textContent === '–' && tr.cells[3].textContent === 'not judged').length === " +
+                           std::to_string(not_judged)));
     // Measured and limit with their unit (the AcceptanceCheck's `unit` on DDS): the following errors in deg.
     EXPECT_TRUE(eventually("[...document.querySelectorAll('#checks tbody td')].some((td) => td.textContent.endsWith(' deg'))"));
   }
@@ -333,7 +346,7 @@ TEST_F(Browser, TheLivePageFollowsALockstepRun) {
   EXPECT_TRUE(eventually("document.querySelectorAll('#events li.event').length > 0"));
   ASSERT_NO_FATAL_FAILURE(expect_verdict(run, "PASS"));
   EXPECT_TRUE(eventually("document.querySelectorAll('#checks tbody tr.failed').length === 0"));
-  EXPECT_EQ(evaluate("document.querySelector('#run-state').textContent"), "ended: PASS");
+  EXPECT_EQ(evaluate("document.querySelector('#run-state').textContent"), "ended: " + shown_verdict(run.summary, "PASS"));
   EXPECT_EQ(evaluate("document.querySelector('#run-id').textContent"), run.run_id());
   // (drops are not asserted: a page on a loaded machine may lag, and the server is right to drop then)
   std::printf("[ browser  ] plot/status messages the server dropped for the page: %s\n",
@@ -341,7 +354,7 @@ TEST_F(Browser, TheLivePageFollowsALockstepRun) {
   EXPECT_TRUE(page_->exceptions().empty()) << "the page threw:\n" << page_->log_text();
 
   // and, once the daemon has written the run's folder, lists it among the past runs
-  EXPECT_TRUE(eventually(listed_verdict(run.folder.filename().string()) + " === 'PASS good'"));
+  EXPECT_TRUE(eventually(listed_verdict(run.folder.filename().string()) + " === " + js_string(shown_verdict(run.summary, "PASS") + " good")));
 
   const fs::path shot = screenshot("dashboard-live.png");
   fs::copy_file(shot, build_dir() / "dashboard-live.png", fs::copy_options::overwrite_existing);
@@ -362,7 +375,8 @@ TEST_F(Browser, APastRunShowsItsPlotsAndFiles) {
   // Then it is listed as passed, its plots, verdict, events and files are shown
   ASSERT_TRUE(eventually("window.legbench.mode === 'past' && window.legbench.past !== null && "
                          "window.legbench.past.folder === " + js_string(folder)));
-  EXPECT_TRUE(eventually(listed_verdict(folder) + " === 'PASS good' && document.querySelector('#past-runs a.selected')"
+  EXPECT_TRUE(eventually(listed_verdict(folder) + " === " + js_string(shown_verdict(run.summary, "PASS") + " good") +
+                         " && document.querySelector('#past-runs a.selected')"
                          ".dataset.folder === " + js_string(folder)));
   EXPECT_TRUE(eventually(kAllChartsHavePoints));
   ASSERT_NO_FATAL_FAILURE(expect_verdict(run, "PASS"));
@@ -404,7 +418,7 @@ TEST_F(Browser, APastRunShowsItsPlotsAndFiles) {
   page_->navigate(url_ + "runs/" + folder + "/report.html");
   EXPECT_TRUE(eventually("document.images.length === " + std::to_string(figures) +
                          " && [...document.images].every((i) => i.complete && i.naturalWidth > 0)"));
-  EXPECT_EQ(evaluate("document.querySelector('#verdict').textContent"), "PASS");
+  EXPECT_EQ(evaluate("document.querySelector('#verdict').textContent"), shown_verdict(run.summary, "PASS"));
   EXPECT_EQ(evaluate("String(window.origin)"), "null") << "the report has the dashboard's origin";
 }
 
@@ -540,9 +554,15 @@ TEST_F(Browser, TheHtmlReportOpensOfflineAndShowsItsFigures) {
   ASSERT_GT(figures, 0u) << "the run drew no figures (gnuplot?)";
   EXPECT_TRUE(eventually("document.images.length === " + std::to_string(figures) +
                          " && [...document.images].every((i) => i.complete && i.naturalWidth > 0)"));
-  EXPECT_EQ(evaluate("document.querySelector('#verdict').textContent"), "PASS");
-  const std::size_t checks = run.summary.value("verdict", json::object()).value("checks", json::array()).size();
-  EXPECT_EQ(evaluate("document.querySelectorAll('#checks tr.passed').length"), checks);
+  EXPECT_EQ(evaluate("document.querySelector('#verdict').textContent"), shown_verdict(run.summary, "PASS"));
+  std::size_t passed = 0, not_judged = 0;
+  for (const json& c : run.summary.value("verdict", json::object()).value("checks", json::array())) {
+    passed += c.value("state", "") == "passed" ? 1 : 0;
+    not_judged += c.value("state", "") == "not_judged" ? 1 : 0;
+  }
+  EXPECT_GT(passed, 0u);
+  EXPECT_EQ(evaluate("document.querySelectorAll('#checks tr.passed').length"), passed);
+  EXPECT_EQ(evaluate("document.querySelectorAll('#checks tr.not-judged').length"), not_judged);
   EXPECT_TRUE(page_->exceptions().empty()) << page_->log_text();
   screenshot("report-offline.png");
 }

@@ -158,6 +158,46 @@ TEST(SampleJson, JointStateCarriesTheIdlFieldsInSi) {
   for (const auto& [name, value] : joint_schema.items()) EXPECT_TRUE(j["joints"][0].contains(name)) << name;
 }
 
+// The AcceptanceResult as the page and Foxglove get it: each check's state by name (the IDL's
+// CheckState), a not-judged one distinct from a pass and a failure; the schema names the three.
+TEST(SampleJson, AcceptanceResultCarriesEachCheckState) {
+  telemetry::Received<telemetry::AcceptanceResultSample> s;
+  s.run_id = "r1";
+  s.sample.passed = true;
+  s.sample.add({"faults", 0, 0, telemetry::CheckState::passed, "count"});
+  s.sample.add({"telemetry_loss", 0, 0, telemetry::CheckState::not_judged, "count"});
+  s.sample.add({"overruns", 3, 0, telemetry::CheckState::failed, "count"});
+  const json j = to_json(s);
+  ASSERT_EQ(j["checks"].size(), 3u);
+  EXPECT_EQ(j["checks"][0]["state"], "passed");
+  EXPECT_EQ(j["checks"][1]["state"], "not_judged");
+  EXPECT_EQ(j["checks"][2]["state"], "failed");
+  const json schema = json_schema(telemetry::Topic::acceptance_result);
+  const json& check_schema = schema["properties"]["checks"]["items"]["properties"];
+  for (const auto& [name, value] : j["checks"][0].items()) EXPECT_TRUE(check_schema.contains(name)) << name;
+  EXPECT_EQ(check_schema["state"]["enum"], json({"passed", "failed", "not_judged"}));
+}
+
+// The runs list counts the checks not judged, from `state`; a summary from before it has none.
+TEST(PastRuns, ListsHowManyChecksWereNotJudged) {
+  test::TestDirectory dir("legbench_past_runs_");
+  namespace fs = std::filesystem;
+  const fs::path runs = dir.dir() / "runs";
+  fs::create_directories(runs / "20261201T000000Z-old");
+  fs::create_directories(runs / "20261202T000000Z-new");
+  std::ofstream(runs / "20261201T000000Z-old" / "summary.json")
+      << R"({"run_id":"o","verdict":{"passed":true,"checks":[{"name":"telemetry_loss","passed":true}]}})";
+  std::ofstream(runs / "20261202T000000Z-new" / "summary.json")
+      << R"({"run_id":"n","verdict":{"passed":true,"checks":[{"name":"telemetry_loss","state":"not_judged","passed":false},)"
+         R"({"name":"overruns","state":"not_judged","passed":false},{"name":"faults","state":"passed","passed":true}]}})";
+  const json list = list_past_runs(runs);
+  ASSERT_EQ(list.size(), 2u) << list.dump(2);
+  EXPECT_EQ(list[0]["run_id"], "n");
+  EXPECT_EQ(list[0]["passed"], true);
+  EXPECT_EQ(list[0]["not_judged"], 2);
+  EXPECT_EQ(list[1]["not_judged"], 0);
+}
+
 TEST(PlotStreams, DegreesAndNoFollowingErrorBeforeTracking) {
   telemetry::JointStateSample s;
   s.phase = "home";

@@ -50,7 +50,10 @@ RunResult read_run(const CliRun& cli, const fs::path& out) {
     const std::string text = test::read_file(entry.path() / "summary.json");
     if (text.empty()) continue;
     result.summary = nlohmann::json::parse(text);
-    for (const auto& check : result.summary["verdict"]["checks"]) result.measured[check["name"]] = check["measured"];
+    // A check not judged measured nothing (measured null): not among the measurements.
+    for (const auto& check : result.summary["verdict"]["checks"]) {
+      if (!check["measured"].is_null()) result.measured[check["name"]] = check["measured"];
+    }
   }
   return result;
 }

@@ -442,7 +442,8 @@ TEST_F(Browser, AFaultIsShownInRed) {
   ASSERT_NO_FATAL_FAILURE(expect_verdict(run, "FAIL"));
   EXPECT_TRUE(is_red(evaluate("getComputedStyle(document.querySelector('#verdict')).backgroundColor").get<std::string>()));
   // The run's state says so too, in red, not only the verdict below.
-  EXPECT_TRUE(eventually("document.querySelector('#run-state').textContent === 'ended: FAIL'"));
+  EXPECT_TRUE(eventually("document.querySelector('#run-state').textContent === " +
+                         js_string("ended: " + shown_verdict(run.summary, "FAIL"))));
   EXPECT_TRUE(is_red(evaluate("getComputedStyle(document.querySelector('#run-state')).color").get<std::string>()));
   ASSERT_TRUE(eventually("document.querySelectorAll('#checks tbody tr.failed').length > 0"));
   EXPECT_TRUE(

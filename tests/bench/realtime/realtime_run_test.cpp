@@ -144,10 +144,14 @@ TEST(RealTimeRun, AShortRunOnTheEmbeddedEmulatorIsCorrect) {
       std::cout << "[ timing ] " << name << " " << check["measured"] << " (limit " << check["limit"] << ")\n";
       continue;
     }
+    if (name == "telemetry_loss") {
+      EXPECT_EQ(check["state"], "not_judged") << "--no-dds: no DDS writer, nothing to lose";
+      continue;
+    }
     EXPECT_TRUE(check["passed"].get<bool>()) << name << " measured " << check["measured"] << " limit " << check["limit"];
     ++checked;
   }
-  EXPECT_GE(checked, 10);  // completion, following errors, model check, duty, stance, faults, telemetry
+  EXPECT_GE(checked, 10);  // completion, following errors, model check, duty, stance, faults
 }
 
 }  // namespace

@@ -581,6 +581,7 @@ int run_daemon(const RunOptions& options) {
     summary.notable_events = notable;
   }
   summary.bench_config = bench;
+  summary.features_off = outcome.features_off;
   // The verdict and what the recording lost, again before each report file: a report file that cannot
   // be written is a loss too, and the files written after it say so.
   const auto update_verdict = [&] {

@@ -1,5 +1,8 @@
 #include "bench/config/bench_config.h"
 
+#include <charconv>
+#include <climits>
+#include <cstdint>
 #include <numbers>
 #include <set>
 
@@ -51,7 +54,77 @@ void parse_limits(const YamlMap& limits, BenchLimits& out) {
   if (limits.has("overruns_in_a_row")) out.overruns_in_a_row = integer_in(limits, "overruns_in_a_row", 1, 100000);
 }
 
+// 1018h values are written in hex on every data sheet: 0x000000FB, or a plain integer.
+std::uint32_t identity_value(const YamlMap& map, std::string_view key) {
+  const YAML::Node node = map.get(key);
+  const std::string text = to_string(map.file(), node, map.path(key));
+  std::uint64_t value = 0;
+  const bool hex = text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+  const char* begin = text.data() + (hex ? 2 : 0);
+  const char* end = text.data() + text.size();
+  const auto result = std::from_chars(begin, end, value, hex ? 16 : 10);
+  if (begin == end || result.ec != std::errc() || result.ptr != end || value > 0xFFFFFFFFu) {
+    map.fail(key, "must be a 32-bit unsigned integer, e.g. 0x000000FB (got '" + text + "')");
+  }
+  return static_cast<std::uint32_t>(value);
+}
+
+// One joint's node: an id, or a map of the id and what the bench expects of that drive.
+int parse_node(const YamlMap& nodes, std::string_view joint, NodeSettings& out) {
+  const YAML::Node value = nodes.get(joint);
+  if (!value.IsMap()) return integer_in(nodes, joint, kMinNodeId, kMaxNodeId);
+  const YamlMap node(nodes.file(), value, nodes.path(joint),
+                     {"id", "profile", "vendor_id", "product_code", "absolute_encoder", "home_offset_counts"});
+  node.require("id");
+  const int id = integer_in(node, "id", kMinNodeId, kMaxNodeId);
+  if (node.has("profile")) {
+    const std::string profile = node.string("profile");
+    if (profile == "epos4") {
+      out = default_node_settings(DriveProfileKind::epos4);
+    } else if (profile == "cia402") {
+      out = default_node_settings(DriveProfileKind::cia402);
+    } else {
+      node.fail("profile", "must be epos4 or cia402 (got '" + profile + "'; docs/drive-profiles.md)");
+    }
+  }
+  if (node.has("vendor_id")) out.vendor_id = identity_value(node, "vendor_id");
+  if (node.has("product_code")) out.product_code = identity_value(node, "product_code");
+  if (const auto absolute = node.optional_bool("absolute_encoder")) out.absolute_encoder = *absolute;
+  if (node.has("home_offset_counts")) {
+    if (!out.absolute_encoder) {
+      node.fail("home_offset_counts", "applies to an absolute encoder only: set absolute_encoder: true, or remove it "
+                                      "(an incremental encoder is homed at the start pose of every run)");
+    }
+    const long long offset = to_integer(node.file(), node.get("home_offset_counts"), node.path("home_offset_counts"));
+    if (offset < INT32_MIN || offset > INT32_MAX) {
+      node.fail("home_offset_counts", "must fit 6064h (a 32-bit signed count; got " + std::to_string(offset) + ")");
+    }
+    out.home_offset_counts = static_cast<std::int32_t>(offset);
+  } else if (out.absolute_encoder) {
+    node.require("home_offset_counts", "an absolute encoder needs its stored offset: the position actual value "
+                                       "(increments) with the joint at 0");
+  }
+  return id;
+}
+
 }  // namespace
+
+std::string_view to_string(DriveProfileKind profile) {
+  switch (profile) {
+    case DriveProfileKind::epos4: return "epos4";
+    case DriveProfileKind::cia402: return "cia402";
+  }
+  return "epos4";
+}
+
+NodeSettings default_node_settings(DriveProfileKind profile) {
+  NodeSettings settings;
+  settings.profile = profile;
+  // epos4: maxon's vendor-id (the product code differs per EPOS4 variant and firmware: not checked
+  // unless the bench file gives it). cia402: any vendor's drive.
+  if (profile == DriveProfileKind::epos4) settings.vendor_id = kMaxonVendorId;
+  return settings;
+}
 
 BenchConfig default_bench_config() {
   BenchConfig config;
@@ -88,7 +161,7 @@ BenchConfig parse_bench_config(const std::string& yaml_text, const std::string& 
     const YamlMap nodes(file, root.get("nodes"), "nodes", {plant::kJointNames[0], plant::kJointNames[1], plant::kJointNames[2]});
     for (int j = 0; j < plant::kJointCount; ++j) {
       nodes.require(plant::kJointNames[j]);
-      config.nodes[j] = integer_in(nodes, plant::kJointNames[j], kMinNodeId, kMaxNodeId);
+      config.nodes[j] = parse_node(nodes, plant::kJointNames[j], config.node_settings[j]);
     }
   }
   if (root.has("hip_node")) config.hip_node = integer_in(root, "hip_node", kMinNodeId, kMaxNodeId);

@@ -9,7 +9,15 @@
 //   bus: socketcan:can0           # a bus URL (drivers/can/bus_url.h); default: embedded, i.e. the daemon
 //                                 # hosts a virtual hub and the drive emulator itself
 //   sync_period_ms: 2             # the SYNC (and loop) period, 1..10 ms, whole ms (60C2h is set from it)
-//   nodes: {knee: 1, ankle_pf: 2, ankle_ie: 3}   # CANopen node-ids 1..127, distinct
+//   nodes: {knee: 1, ankle_pf: 2, ankle_ie: 3}   # CANopen node-ids 1..127, distinct; or per joint a map:
+//     knee: {id: 1, profile: cia402, product_code: 0x..., absolute_encoder: true, home_offset_counts: 30000}
+//       profile             epos4 (default) or cia402: the identity expected and the objects a drive must
+//                           have (docs/drive-profiles.md, bench/run/drive_profile.h)
+//       vendor_id           1018h:01 expected (epos4: maxon's 0x000000FB; cia402: not checked)
+//       product_code        1018h:02 expected (default: not checked)
+//       absolute_encoder    the drive's position survives power-off: home_offset_counts (the position
+//       home_offset_counts  actual value at joint angle 0, increments) applies from the first TPDO1 and
+//                           the run does not home the joint at its start pose
 //   hip_node: 4                   # the hip-motion robot's node (scenario time to follow), 1..127
 //   drives: drives.yaml           # drive, gear and encoder data (default: the built-in plant/params/drives.yaml);
 //                                 # relative to this file
@@ -29,10 +37,12 @@
 // Errors: ConfigError "FILE:LINE:COL: key.path: message".
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <numbers>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "plant/drive_parameters.h"
 #include "plant/leg_parameters.h"
@@ -56,11 +66,29 @@ struct RealtimeSettings {
   bool lock_memory = true;
 };
 
+// Which drive a node is: what the bench expects of it (bench/run/drive_profile.h).
+enum class DriveProfileKind : std::uint8_t { epos4, cia402 };
+std::string_view to_string(DriveProfileKind profile);
+
+inline constexpr std::uint32_t kMaxonVendorId = 0x000000FB;
+
+struct NodeSettings {
+  DriveProfileKind profile = DriveProfileKind::epos4;
+  std::optional<std::uint32_t> vendor_id{};     // 1018h:01; none: not checked
+  std::optional<std::uint32_t> product_code{};  // 1018h:02; none: not checked
+  bool absolute_encoder = false;
+  std::int32_t home_offset_counts = 0;  // absolute encoder: 6064h at joint angle 0
+};
+NodeSettings default_node_settings(DriveProfileKind profile);
+
 struct BenchConfig {
   std::string bench;  // empty: the host name
   std::string bus = kEmbeddedBus;
   int sync_period_ms = 2;
   std::array<int, plant::kJointCount> nodes{1, 2, 3};
+  std::array<NodeSettings, plant::kJointCount> node_settings{default_node_settings(DriveProfileKind::epos4),
+                                                             default_node_settings(DriveProfileKind::epos4),
+                                                             default_node_settings(DriveProfileKind::epos4)};
   int hip_node = 4;
   plant::DriveSet drives;
   std::string drives_source;  // what the drive data was read from

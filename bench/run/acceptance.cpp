@@ -36,6 +36,7 @@ AcceptanceVerdict evaluate_acceptance(const config::AcceptanceLimits& limits, co
   }
   if (limits.current_max_A) {
     for (int j = 0; j < kJointCount; ++j) {
+      if (!s.current_measured[static_cast<std::size_t>(j)]) continue;
       checks.push_back({std::string("current_") + kJointNames[j], s.max_current_A[j], (*limits.current_max_A)[j], "A",
                         s.max_current_A[j] <= (*limits.current_max_A)[j]});
     }
@@ -47,6 +48,7 @@ AcceptanceVerdict evaluate_acceptance(const config::AcceptanceLimits& limits, co
   }
   if (s.drive_temperature_recorded) {
     for (int j = 0; j < kJointCount; ++j) {
+      if (!s.temperature_measured[static_cast<std::size_t>(j)]) continue;
       const std::optional<double>& peak = s.max_drive_temperature_C[static_cast<std::size_t>(j)];
       const double limit = limits.drive_temperature_max_C[static_cast<std::size_t>(j)];
       // Never read (a drive without 3201h:02): not a pass. Shown as 0; the events name the SDO abort.

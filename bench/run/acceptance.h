@@ -7,7 +7,8 @@
 // Checks:
 //   completed                     gait cycles run / planned (1 = all)
 //   following_error_<joint>       max |target - actual| over the gait phase, deg (limit from the scenario)
-//   current_<joint>               max |motor current|, A (only when the scenario sets current_max_A)
+//   current_<joint>               max |motor current|, A (only when the scenario sets current_max_A, and
+//                                 not for a drive whose profile measures no current)
 //   torque_residual_rms_<joint>   RMS of (reported - model-predicted) drive torque over the gait, N m
 //   torque_residual_peak_<joint>  its largest |value|, N m
 //   torque_residual_fraction_<joint>  the RMS over the peak reported torque (model_check.h); both
@@ -19,7 +20,8 @@
 //   drive_temperature_<joint>     the highest motor (winding) temperature the drive reported over the run
 //                                 (3201h:02 by SDO, bench/run/temperature_poll.h), degC; fails as "not
 //                                 read" (measured 0) when the drive never answered; only when the
-//                                 recording has the temperature columns
+//                                 recording has the temperature columns, and not for a drive without
+//                                 3201h:02 (its profile's probe found so: "not measured")
 //   stance_force_peak             peak vertical ground force in the gait, N, within [min, max]
 //                                 (only when the recording has the contact forces)
 //   faults                        EMCY errors and drive faults seen (limit 0)
@@ -56,6 +58,10 @@ struct RunStatistics {
   // From the recording after the run (recorded_statistics.h).
   plant::JointVector motor_duty = plant::JointVector::Zero();
   bool drive_temperature_recorded = false;
+  // The drive has the object at all (its drive profile, drive_profile.h): a quantity a drive cannot
+  // report is "not measured" (no check; the run report says so), not a failed or passed check.
+  std::array<bool, plant::kJointCount> temperature_measured{true, true, true};
+  std::array<bool, plant::kJointCount> current_measured{true, true, true};
   std::array<std::optional<double>, plant::kJointCount> max_drive_temperature_C{};  // none: never read
   std::optional<double> peak_stance_force_N;
   // The model check (model_check.h), from the recording after the run.

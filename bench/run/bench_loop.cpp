@@ -155,6 +155,20 @@ BenchLoop::BenchLoop(const LoopParts& parts, const LoopSettings& settings)
   limits_.following_error_stop_rad = plant::JointVector::Constant(bench_.limits.following_error_stop_rad);
   limits_.missing_tpdo_cycles = bench_.limits.missing_tpdo_cycles;
   limits_.overruns_in_a_row = bench_.limits.overruns_in_a_row;
+  for (int j = 0; j < kJointCount; ++j) {
+    // A generic CiA 402 drive has no standard object legbench relies on for the current or the winding
+    // temperature (drive_profile.h): neither is measured, and the report says so.
+    outcome_.statistics.current_measured[j] = measures_current(bench_.node_settings[j].profile);
+    if (!outcome_.statistics.current_measured[j]) {
+      const std::string node = std::string(kJointNames[j]) + " (node " + std::to_string(bench_.nodes[j]) + ", profile cia402): ";
+      outcome_.features_off.push_back(node + "the motor current is not measured (no standard object): current checks "
+                                             "not measured, the current column 0");
+      outcome_.features_off.push_back(node + "the motor temperature is not read (no standard object): temperature "
+                                             "checks not measured");
+      outcome_.statistics.temperature_measured[j] = false;
+      temperature_poll_.set_unavailable(j);
+    }
+  }
   // The gait phase ends when the target two periods ahead reaches the end of the warped run.
   outcome_.planned_gait_cycles = cycles_for(warp_.run_duration_s() - kTargetLeadPeriods * period_s_);
   planned_cycles_.store(outcome_.planned_gait_cycles, std::memory_order_relaxed);
@@ -279,7 +293,17 @@ void BenchLoop::observe(CycleObservation& o) {
   tracking_for_now_history_[0] = tracking_history_[0];
   o.cycle = cycle_index_;
   o.actual_rad = measured();
-  for (int j = 0; j < kJointCount; ++j) o.position_homed[j] = parts_.drives[j]->position_homed();
+  for (int j = 0; j < kJointCount; ++j) {
+    o.position_homed[j] = parts_.drives[j]->position_homed();
+    // The held references of the cycles before were made of a raw count (or of no TPDO1 at all): from
+    // the cycle the position became an angle on, every reference is one, so that the targets the
+    // supervisor judges (a late TPDO's matched one too) are never a count taken for an angle.
+    if (o.position_homed[j] && !position_was_homed_[j]) {
+      for (plant::JointVector& q : target_history_) q[j] = o.actual_rad[j];
+      for (plant::JointVector& q : reference_for_now_history_) q[j] = o.actual_rad[j];
+    }
+    position_was_homed_[j] = o.position_homed[j];
+  }
   o.tracking = tracking_history_[0];
   const std::uint64_t syncs = parts_.master.syncs_sent();
   for (int j = 0; j < kJointCount; ++j) {
@@ -407,15 +431,24 @@ bool BenchLoop::step_phase() {
       }
       return true;
     case RunPhase::configure: {
-      if (first) {
-        const auto configured = parts_.master.configure_all();
-        if (!configured) {
-          outcome_.setup_error = configured.error();
+      if (first) start_probe();
+      hold_measured();
+      if (!probed_) {
+        if (probe_->done()) {
+          if (!finish_probe()) return false;
+          const auto configured = parts_.master.configure_all();
+          if (!configured) {
+            outcome_.setup_error = configured.error();
+            return false;
+          }
+          for (master::Cia402Drive* drive : parts_.drives) drive->configure();
+        } else if (t > settings_.configure_timeout_s) {
+          outcome_.setup_error = "the drives' objects were not all read within " +
+                                 std::to_string(settings_.configure_timeout_s) + " s";
           return false;
         }
-        for (master::Cia402Drive* drive : parts_.drives) drive->configure();
+        return true;
       }
-      hold_measured();
       for (const master::Cia402Drive* drive : parts_.drives) {
         if (drive->configuration_failed() || parts_.master.status(drive->node()).setup == master::NodeSetup::failed) {
           outcome_.setup_error = "configuring node " + std::to_string(drive->node().value()) +
@@ -438,6 +471,9 @@ bool BenchLoop::step_phase() {
     }
     case RunPhase::home:
       for (int j = 0; j < kJointCount; ++j) {
+        // An absolute encoder's stored offset holds already (the supervisor judged its angle from the
+        // first TPDO1); homing it here would replace that offset with the start pose's guess.
+        if (parts_.drives[j]->config().absolute_encoder) continue;
         if (!parts_.drives[j]->home_here(settings_.home_angles_rad[j])) {
           outcome_.setup_error = std::string("homing ") + kJointNames[j] + " failed (no position yet, or the offset does not fit)";
           return false;
@@ -524,6 +560,59 @@ bool BenchLoop::step_phase() {
       return false;
   }
   return false;
+}
+
+void BenchLoop::start_probe() {
+  std::array<std::vector<ProbeItem>, kJointCount> items;
+  for (int j = 0; j < kJointCount; ++j) {
+    const master::Cia402Drive& drive = *parts_.drives[j];
+    items[j] = probe_items(bench_.node_settings[j], drive.config().mode, drive.node(), parts_.master.pdos(drive.node()));
+  }
+  probe_.emplace(parts_.master, drive_nodes(parts_), std::move(items));
+}
+
+// Required objects missing: the run is refused, every one named (a drive lacking two objects is fixed
+// in one go). Optional ones: the feature goes off, said once in the events and in the report.
+bool BenchLoop::finish_probe() {
+  probed_ = true;
+  std::string refused;
+  for (const MissingObject& missing : probe_->missing()) {
+    const std::string_view profile = config::to_string(bench_.node_settings[missing.joint].profile);
+    if (missing.item.required) {
+      refused += (refused.empty() ? "" : "; ") + describe(missing, profile);
+      continue;
+    }
+    master::Cia402Drive& drive = *parts_.drives[missing.joint];
+    master::DriveConfig writes = drive.config();
+    switch (missing.item.feature) {
+      case DriveFeature::heartbeat_consumer:
+        parts_.master.node_config(drive.node()).master_heartbeat_consumer_time = std::chrono::milliseconds(0);
+        break;
+      case DriveFeature::interpolation_period: writes.write_interpolation_period = false; break;
+      case DriveFeature::following_error_window: writes.following_error_window_rad = 0.0; break;
+      case DriveFeature::max_speed: writes.max_speed_radps = 0.0; break;
+      case DriveFeature::quick_stop_option: writes.write_quick_stop_option = false; break;
+      case DriveFeature::current_limit: writes.output_current_limit_A = 0.0; break;
+      case DriveFeature::temperature:
+        temperature_poll_.set_unavailable(missing.joint);
+        outcome_.statistics.temperature_measured[static_cast<std::size_t>(missing.joint)] = false;
+        break;
+      case DriveFeature::product_code_check:
+        parts_.master.node_config(drive.node()).read_product_code = false;
+        break;
+      case DriveFeature::none:
+        break;
+    }
+    drive.set_writes(writes);
+    const std::string line = describe(missing, profile) + ": " + missing.item.when_missing;
+    post_event(telemetry::Severity::warning, "profile", missing.item.object.index, line);
+    outcome_.features_off.push_back(line);
+  }
+  if (!refused.empty()) {
+    outcome_.setup_error = "the drives lack objects the bench needs (docs/drive-profiles.md): " + refused;
+    return false;
+  }
+  return true;
 }
 
 void BenchLoop::wait_for_boot_ups() {

@@ -2,10 +2,13 @@
 // BenchLoop: the daemon's cyclic loop, one period per SYNC, through every phase of a run:
 //
 //   connect    NMT reset communication; wait for every drive's boot-up
-//   configure  identity, heartbeat and PDOs (master), then the drive profile (mode, 60C2h, 6065h, limits);
-//              NMT start; wait for every drive's first TPDO1
+//   configure  first every object of each node's drive profile read once (drive_probe.h): a required one
+//              missing ends the run here (setup error, exit 2), an optional one turns its feature off
+//              (LoopOutcome::features_off); then identity, heartbeat and PDOs (master), then the drive's
+//              CiA 402 objects (mode, 60C2h, 6065h, limits); NMT start; wait for every drive's first TPDO1
 //   home       each drive's units are homed at the bench's home angle (homing on the current position,
-//              in the master: cia402::homed)
+//              in the master: cia402::homed); a drive with an absolute encoder is not: its stored offset
+//              holds from its first TPDO1 (bench file, absolute_encoder)
 //   enable     CiA 402 walk to Operation enabled, the target held at the measured pose
 //   ramp       a rest-to-rest move from the measured pose to the scenario's start pose (bench/run/pose_ramp.h)
 //   gait       the scenario on the warped clock (plant/time_warp.h): it starts and ends at rest
@@ -53,6 +56,7 @@
 #include "bench/loop/cycle_stats.h"
 #include "bench/loop/loop_clock.h"
 #include "bench/run/acceptance.h"
+#include "bench/run/drive_probe.h"
 #include "bench/run/feedforward_model.h"
 #include "bench/run/mode_control.h"
 #include "bench/run/phase_observer.h"
@@ -104,6 +108,8 @@ struct LoopOutcome {
   RunStatistics statistics;
   std::optional<Finding> stop;            // the safe stop's cause
   std::string setup_error;                // a configuration the bench refused (bus load, identity): exit 2
+  // Optional objects a drive lacks, one line each: what went off and what replaces it (the run report).
+  std::vector<std::string> features_off;
   std::vector<PhaseSpan> phases;
   std::uint64_t cycles = 0;
   std::uint64_t planned_gait_cycles = 0;  // loop cycles of the gait phase
@@ -149,6 +155,8 @@ class BenchLoop {
   void hold_measured();
   void disable_by_sdo_too();
   void wait_for_boot_ups();
+  void start_probe();
+  bool finish_probe();  // false: a required object is missing (setup_error says which)
   void send_scenario_clock(const plant::WarpSample& warp);
   void record_cycle(const loop::CycleTiming& timing, double compute_us);
   void push_telemetry(std::int64_t run_time_ns);
@@ -172,6 +180,8 @@ class BenchLoop {
   loop::CycleStats cycle_stats_;
   TemperaturePoll temperature_poll_;
   std::optional<PoseRamp> ramp_;
+  std::optional<DriveProbe> probe_;
+  bool probed_ = false;
   LoopOutcome outcome_;
 
   RunPhase current_ = RunPhase::connect;
@@ -199,7 +209,8 @@ class BenchLoop {
   Feedforward feedforward_now_{};
   std::array<std::uint16_t, plant::kJointCount> emcy_this_cycle_{};
   std::array<bool, plant::kJointCount> drive_fault_event_{};
-  std::array<bool, plant::kJointCount> booted_{};  // boot-up seen since the connect phase's reset
+  std::array<bool, plant::kJointCount> booted_{};
+  std::array<bool, plant::kJointCount> position_was_homed_{};  // observe(): the cycle before  // boot-up seen since the connect phase's reset
   telemetry::ContactSample latest_contact_{};
   telemetry::ContactSample pending_contact_{};
   bool have_pending_contact_ = false;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdint>
 
+#include "bench/run/drive_profile.h"
 #include "bench/run/mode_control.h"
 #include "drivers/cia402/drive_units.h"
 #include "drivers/master/cyclic_pdos.h"
@@ -39,8 +40,13 @@ master::MasterConfig master_config(const config::BenchConfig& bench, const confi
     // the longer window is margin only. A silent drive is caught by the exchange's own wait and the
     // missing-TPDO check long before.
     if (lockstep) node.heartbeat_consumer_time = kLockstepHeartbeatConsumer;
-    // RPDO1 carries the set-point of the joint's mode (cyclic_pdos.h: 607Ah, 60FFh or 6071h).
-    node.pdos = master::cyclic_pdos_for(cia402_mode(control.modes[j]));
+    // The identity the node's drive profile expects (drive_profile.h), as the bench file may narrow it.
+    const config::NodeSettings& settings = bench.node_settings[j];
+    node.expected_vendor_id = settings.vendor_id;
+    node.expected_product_code = settings.product_code;
+    // RPDO1 carries the set-point of the joint's mode (cyclic_pdos.h: 607Ah, 60FFh or 6071h); TPDO2 the
+    // profile's actual values.
+    node.pdos = profile_pdos(settings.profile, cia402_mode(control.modes[j]));
     node.pdos.rpdo1_event_timer_ms = kRpdoWatchdog_ms;
     config.nodes.push_back(node);
   }
@@ -60,8 +66,15 @@ master::DriveConfig drive_config(const config::BenchConfig& bench, const config:
   config.max_torque_Nm = drive.gearhead.max_intermittent_torque_Nm * plant::linkage_ratio(drive.linkage);
   config.following_error_window_rad = bench.limits.following_error_window_rad;
   config.max_speed_radps = plant::drive_speed_limit_radps(drive) / plant::total_ratio(drive);
-  // The drive data's output current limit, when it gives one (else the drive keeps its own).
-  config.output_current_limit_A = drive.output_current_limit_A;
+  // The drive data's output current limit, when it gives one (else the drive keeps its own); 3001h:02 is
+  // maxon's: a generic CiA 402 drive keeps its own.
+  const config::NodeSettings& settings = bench.node_settings[joint];
+  if (settings.profile == config::DriveProfileKind::epos4) config.output_current_limit_A = drive.output_current_limit_A;
+  // An absolute encoder: the bench file's stored offset is the position at joint angle 0 from the start.
+  if (settings.absolute_encoder) {
+    config.absolute_encoder = true;
+    config.units.home_offset_increments = settings.home_offset_counts;
+  }
   return config;
 }
 

@@ -38,6 +38,12 @@ nlohmann::json bench_json(const config::BenchConfig& b) {
           {"bus", b.bus},
           {"sync_period_ms", b.sync_period_ms},
           {"nodes", {{"knee", b.nodes[0]}, {"ankle_pf", b.nodes[1]}, {"ankle_ie", b.nodes[2]}}},
+          {"profiles", {{"knee", config::to_string(b.node_settings[0].profile)},
+                        {"ankle_pf", config::to_string(b.node_settings[1].profile)},
+                        {"ankle_ie", config::to_string(b.node_settings[2].profile)}}},
+          {"absolute_encoders", {{"knee", b.node_settings[0].absolute_encoder},
+                                 {"ankle_pf", b.node_settings[1].absolute_encoder},
+                                 {"ankle_ie", b.node_settings[2].absolute_encoder}}},
           {"hip_node", b.hip_node},
           {"drives_source", b.drives_source},
           {"drives", drives},
@@ -130,6 +136,7 @@ std::string summary_text(const RunSummary& s) {
           " received, " + std::to_string(s.tpdos_missed) + " TPDOs missed\n";
   for (const std::string& w : s.realtime_warnings) text += "  warning: " + plain_line(w) + "\n";
   for (const std::string& n : s.fault_notes) text += "  note: " + plain_line(n) + "\n";
+  for (const std::string& f : s.features_off) text += "  feature off: " + plain_line(f) + "\n";
   if (!s.notable_events.empty()) {
     text += "\nEvents\n";
     for (const std::string& e : s.notable_events) text += "  " + plain_line(e) + "\n";
@@ -186,6 +193,11 @@ std::string report_markdown(const RunSummary& s) {
   }
   for (const std::string& w : s.realtime_warnings) md += "\n> warning: " + markdown_escaped(w) + "\n";
   for (const std::string& n : s.fault_notes) md += "\n> note: " + markdown_escaped(n) + "\n";
+  if (!s.features_off.empty()) {
+    // What the drives lack of their profile (docs/drive-profiles.md) and what the run did instead.
+    md += "\n## Drive features off\n\n";
+    for (const std::string& f : s.features_off) md += "- " + markdown_escaped(f) + "\n";
+  }
   if (!s.notable_events.empty()) {
     // An indented code block: no fence for an event's text to close.
     md += "\n## Events\n\n";
@@ -252,6 +264,7 @@ void write_summary_json(const std::filesystem::path& dir, const RunSummary& s) {
       {"bus_traffic", {{"frames_sent", s.frames_sent}, {"frames_received", s.frames_received}, {"tpdos_missed", s.tpdos_missed}}},
       {"realtime_warnings", s.realtime_warnings},
       {"fault_notes", s.fault_notes},
+      {"features_off", s.features_off},
       {"events", s.notable_events},
   };
   write_file_atomically(dir / "summary.json", json_text(report, 2) + "\n");

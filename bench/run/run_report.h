@@ -59,6 +59,7 @@ struct RunSummary {
   std::vector<std::string> realtime_warnings;
   std::vector<std::string> fault_notes;     // --fault specs the run never reached (their time after its end)
   std::vector<std::string> notable_events;  // faults and warnings, in order
+  std::vector<std::string> features_off;    // optional drive objects missing: what went off (drive_profile.h)
   config::BenchConfig bench_config;
   std::vector<RunFigure> figures;            // drawn into the folder (empty: no gnuplot)
   std::string figures_note;                  // why there are none, when there are none

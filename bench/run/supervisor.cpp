@@ -116,7 +116,8 @@ Finding supervise(const SupervisorLimits& limits, const CycleObservation& o) noe
   }
   for (int j = 0; j < kJointCount; ++j) {
     const JointRange& soft = limits.soft[j];
-    if (!soft.contains(o.target_rad[j])) {
+    // Before homing the target is the hold at the raw count (nothing is commanded yet): no angle.
+    if (o.position_homed[j] && !soft.contains(o.target_rad[j])) {
       return {StopReason::soft_limit, j, 0, o.target_rad[j], o.target_rad[j] < soft.min_rad ? soft.min_rad : soft.max_rad};
     }
   }

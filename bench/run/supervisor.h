@@ -88,8 +88,10 @@ struct ForeignMasterFrame {
 };
 
 struct CycleObservation {
-  // Per joint: its position is a joint angle (homed). Hard limits judge only such positions: before
-  // homing a drive's raw count means nothing (an encoder that was not power-cycled at the home pose).
+  // Per joint: its position is a joint angle (homed). Hard and soft limits judge only such positions
+  // and targets: before homing a drive's raw count means nothing (an encoder that was not power-cycled
+  // at the home pose), and the target is the hold at that count. The following error needs tracking,
+  // which starts after homing.
   std::uint64_t cycle = 0;
   plant::JointVector target_rad = plant::JointVector::Zero();
   plant::JointVector actual_rad = plant::JointVector::Zero();

@@ -39,6 +39,9 @@ class TemperaturePoll {
   // nothing new is asked (an answer in flight is still taken).
   void after_exchange(std::uint64_t cycle, bool reading) noexcept;
 
+  // The drive has no 3201h:02 (its drive profile's probe found so): never asked, NaN throughout.
+  void set_unavailable(int joint) noexcept { refused_[static_cast<std::size_t>(joint)] = true; }
+
   // degC, NaN before the first answer (and for a drive that refused the read).
   double temperature_C(int joint) const { return temperature_C_[static_cast<std::size_t>(joint)]; }
   bool refused(int joint) const { return refused_[static_cast<std::size_t>(joint)]; }

@@ -925,6 +925,8 @@ bool CanopenMaster::sdo_idle() const {
 
 // ---- configuration ---------------------------------------------------------------------------
 
+NodeConfig& CanopenMaster::node_config(NodeId node) { return at(node).config; }
+
 canopen::Result<void, std::string> CanopenMaster::configure_node(NodeId node) {
   Node& n = at(node);
   const std::uint8_t id = node.value();
@@ -951,6 +953,7 @@ canopen::Result<void, std::string> CanopenMaster::configure_node(NodeId node) {
          &NodeStatus::product_code, "product code"},
     };
     for (const Check& check : checks) {
+      if (check.field == &NodeStatus::product_code && !n.config.read_product_code && !check.expected) continue;
       sdo_read(node, check.object, [this, &n, check, batch](const SdoResult& result) {
         if (!result.ok) return;
         const auto value = canopen::read_le<std::uint32_t>(result.data);

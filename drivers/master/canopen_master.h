@@ -92,6 +92,7 @@ struct NodeConfig {
   std::uint32_t expected_device_type = kCia402DeviceType;
   std::optional<std::uint32_t> expected_vendor_id{};     // 1018h:01; nothing = not checked
   std::optional<std::uint32_t> expected_product_code{};  // 1018h:02
+  bool read_product_code = true;  // false: a drive without 1018h:02 (never with an expected code)
   bool check_identity = true;
   // Written to the node's 1017h; the master consumes it with heartbeat_consumer_time (0 = no
   // monitoring; CiA 301 advises at least 1.5 x the producer time).
@@ -236,6 +237,10 @@ class CanopenMaster {
   // Queues identity check, 1017h and the PDO set; the node is configured() when all succeeded.
   // Fails at once (event bus_load, error text) when the configuration does not fit the bus.
   canopen::Result<void, std::string> configure_node(NodeId node);
+  // The node's configuration, to change before configure_node (a drive found to lack an optional
+  // object: 1016h:01 not written, 1018h:02 not read). Not the node-id nor the PDOs: the cyclic
+  // exchange was laid out for them.
+  NodeConfig& node_config(NodeId node);
   canopen::Result<void, std::string> configure_all();
   bool configured(NodeId node) const;
   bool all_configured() const;

@@ -104,6 +104,14 @@ void Cia402Drive::check_mode(Mode expected, std::uint32_t batch, bool finish_con
                    batch);
 }
 
+void Cia402Drive::set_writes(const DriveConfig& config) {
+  if (config.mode != config_.mode || !(config.units == config_.units) || config.absolute_encoder != config_.absolute_encoder) {
+    throw std::invalid_argument("Cia402Drive::set_writes: node " + std::to_string(node_.value()) +
+                                ": the mode, units and encoder are the constructor's");
+  }
+  config_ = config;
+}
+
 void Cia402Drive::configure() {
   configured_ = configuration_failed_ = false;
   const std::uint32_t batch = master_.new_batch();
@@ -111,7 +119,9 @@ void Cia402Drive::configure() {
     master_.sdo_write_value(node_, entry.address, value, {}, batch);
   };
   write(object::kModesOfOperation, static_cast<std::int8_t>(config_.mode));
-  if (const auto period = cia402::encode_interpolation_period(master_.config().sync_period)) {
+  if (!config_.write_interpolation_period) {
+    // the drive lacks 60C2h (its profile's optional object): its own period setting stays
+  } else if (const auto period = cia402::encode_interpolation_period(master_.config().sync_period)) {
     write(object::kInterpolationTimePeriodValue, period->value);
     write(object::kInterpolationTimeIndex, period->index);
   } else {
@@ -131,7 +141,7 @@ void Cia402Drive::configure() {
     write(cia402::epos4::kMotorOutputCurrentLimit,
           static_cast<std::uint32_t>(std::lround(config_.output_current_limit_A * 1000.0)));
   }
-  write(object::kQuickStopOptionCode, static_cast<std::int16_t>(config_.quick_stop));
+  if (config_.write_quick_stop_option) write(object::kQuickStopOptionCode, static_cast<std::int16_t>(config_.quick_stop));
   check_mode(config_.mode, batch, true);
   master_.sdo_barrier(node_, [this](const SdoResult& result) {
     if (!result.ok) {

@@ -47,6 +47,11 @@ struct DriveConfig {
   double max_speed_radps = 0.0;              // joint side, 6080h; 0 = not written
   double output_current_limit_A = 0.0;       // EPOS4 3001h:02 (mA on the bus); 0 = not written
   cia402::QuickStopOption quick_stop = cia402::kEpos4DefaultQuickStopOption;  // 605Ah
+  bool write_quick_stop_option = true;       // false: a drive without 605Ah keeps its own reaction
+  bool write_interpolation_period = true;    // false: a drive without 60C2h keeps its own
+  // The encoder keeps its count through power-off and units.home_offset_increments is the bench's
+  // stored offset: the position is a joint angle from the first TPDO1 on, no homing.
+  bool absolute_encoder = false;
 };
 
 enum class HomingPhase : std::uint8_t {
@@ -67,6 +72,9 @@ class Cia402Drive {
   Cia402Drive(CanopenMaster& master, NodeId node, DriveConfig config);
 
   void configure();
+  // What configure() writes, changed before it runs (a feature the drive lacks turned off); the mode,
+  // the units and the encoder must stay the constructor's: the PDO indices were found for them.
+  void set_writes(const DriveConfig& config);
   bool configured() const { return configured_; }
   bool configuration_failed() const { return configuration_failed_; }
 
@@ -107,7 +115,9 @@ class Cia402Drive {
   HomingPhase homing_phase() const { return homing_; }
   // The position means a joint angle: homed here or by method 37. Before, it is a raw count of an
   // encoder that may not have been power-cycled at the home pose.
-  bool position_homed() const { return homed_here_ || homing_ == HomingPhase::done; }
+  bool position_homed() const {
+    return homed_here_ || homing_ == HomingPhase::done || (config_.absolute_encoder && has_actual_values());
+  }
   bool homing_active() const {
     return homing_ != HomingPhase::idle && homing_ != HomingPhase::done && homing_ != HomingPhase::failed;
   }

@@ -1,0 +1,228 @@
+// The daemon against drives legbench did not write: the independent CiA 402 slave
+// (tests/support/independent_cia402_slave.h) in a process of its own on a `legbench bus serve` hub, and
+// `legbench run` as a user runs it, all on virtual time (--lockstep; the slave counts its heartbeat and
+// RPDO deadline in SYNC periods then). What each test pins is the drive-profile table
+// (bench/run/drive_profile.h, docs/drive-profiles.md): a required object missing refuses the run
+// before anything is enabled, naming node, object and abort code; an optional one turns its feature
+// off and the report says so.
+//
+// The slave has no leg: its position follows the target, its torque is 0. The model check is judged
+// all the same and fails (torque residual = the whole model torque): the bench cannot tell an unloaded
+// drive from a wrong model. So these runs end with exit 1, and the tests check that nothing but the
+// torque-residual checks failed.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/background_process.h"
+#include "tests/support/legbench_child.h"
+#include "tests/support/run_command.h"
+#include "tests/support/test_directory.h"
+
+namespace legbench {
+namespace {
+
+namespace fs = std::filesystem;
+using test::CliRun;
+using test::shell_quote;
+
+constexpr const char* kCia402Bench =
+    "nodes:\n"
+    "  knee: {id: 1, profile: cia402}\n"
+    "  ankle_pf: {id: 2, profile: cia402}\n"
+    "  ankle_ie: {id: 3, profile: cia402}\n";
+
+struct SlaveRun {
+  CliRun cli;
+  nlohmann::json summary;  // null: no run folder
+  std::string bus_log;
+  std::string slave_err;
+};
+
+// A hub, the slave on it with `slave_args`, then `legbench run seed_swing` against it.
+SlaveRun run_against_slave(const test::TestDirectory& dir, const std::string& slave_args, const std::string& bench_yaml) {
+  SlaveRun run;
+  const std::string socket = "/tmp/lb-profile-" + std::to_string(::getpid()) + ".sock";
+  test::LegbenchChild hub({"bus", "serve", "virtual:" + socket, "--no-pacing"}, dir.dir() / "hub.err");
+  if (!hub.started() || !hub.wait_for_stderr("serving")) {
+    ADD_FAILURE() << "legbench bus serve did not come up:\n" << hub.stderr_text();
+    return run;
+  }
+  test::BackgroundProcess slave(std::string(LEGBENCH_INDEPENDENT_SLAVE) + " --bus " + shell_quote("virtual:" + socket) +
+                                    " --nodes 1,2,3 --lockstep-period-ms 2 " + slave_args,
+                                dir.dir(), "slave");
+  if (!slave.started() || !slave.wait_for_output("independent slave: nodes", std::chrono::seconds(30))) {
+    ADD_FAILURE() << "the slave did not come up:\n" << slave.err();
+    return run;
+  }
+  const fs::path out = dir.dir() / "runs";
+  fs::create_directories(out);
+  std::string config;
+  if (!bench_yaml.empty()) config = " --config " + shell_quote(dir.write("bench.yaml", bench_yaml));
+  run.cli = test::run_legbench("run " + shell_quote(std::string(LEGBENCH_SOURCE_DIR) + "/scenarios/seed_swing.yaml") +
+                                   " --bus " + shell_quote("virtual:" + socket) + config +
+                                   " --lockstep --no-dds --quiet --out " + shell_quote(out.string()),
+                               out);
+  slave.terminate();
+  (void)slave.wait_for_exit(std::chrono::seconds(10));
+  run.slave_err = slave.err();
+  (void)hub.terminate();
+  for (const auto& entry : fs::directory_iterator(out)) {
+    const std::string text = test::read_file(entry.path() / "summary.json");
+    if (text.empty()) continue;
+    run.summary = nlohmann::json::parse(text);
+    run.bus_log = test::read_file(entry.path() / "bus.log");
+  }
+  return run;
+}
+
+std::vector<std::string> failed_checks(const SlaveRun& run) {
+  std::vector<std::string> failed;
+  for (const auto& check : run.summary["verdict"]["checks"]) {
+    if (!check["passed"].get<bool>()) failed.push_back(check["name"]);
+  }
+  return failed;
+}
+
+std::set<std::string> check_names(const SlaveRun& run) {
+  std::set<std::string> names;
+  for (const auto& check : run.summary["verdict"]["checks"]) names.insert(check["name"].get<std::string>());
+  return names;
+}
+
+// Walked to the end: no stop, every gait cycle, no fault; only the model check may fail (no leg).
+void expect_walked(const SlaveRun& run) {
+  ASSERT_TRUE(run.summary.is_object()) << "no summary.json; exit " << run.cli.exit_code << ":\n" << run.cli.err;
+  EXPECT_TRUE(run.summary["stop"].is_null()) << run.summary["stop"].dump();
+  for (const auto& check : run.summary["verdict"]["checks"]) {
+    if (check["name"] == "completed") {
+      EXPECT_EQ(check["measured"], 1.0);
+    }
+    if (check["name"] == "faults") {
+      EXPECT_EQ(check["measured"], 0.0);
+    }
+  }
+  for (const std::string& name : failed_checks(run)) {
+    EXPECT_EQ(name.rfind("torque_residual_", 0), 0u) << name << " failed:\n" << run.summary["verdict"].dump(2);
+  }
+  EXPECT_TRUE(run.cli.exit_code == 0 || run.cli.exit_code == 1) << run.cli.err;
+}
+
+// (a) CiA 402's mandatory objects only: refused before anything is enabled, every missing required
+// object named with its node and the slave's own abort code; no run folder. (Before the profiles the
+// run failed at the first write of 1016h:01 with "the events say which object refused what".)
+TEST(DriveProfileRun, AMandatoryOnlySlaveIsRefusedNamingNodeObjectAndAbortCode) {
+  const test::TestDirectory dir("profile-mandatory");
+  const SlaveRun run = run_against_slave(dir, "--objects mandatory", kCia402Bench);
+  EXPECT_EQ(run.cli.exit_code, 2) << run.cli.err;
+  EXPECT_TRUE(run.summary.is_null()) << "a refused run keeps no folder";
+  const std::string& err = run.cli.err;
+  EXPECT_NE(err.find("knee (node 1, profile cia402): required object 6077h:00 torque actual value is missing: SDO "
+                     "abort 0x06020000"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("ankle_ie (node 3, profile cia402): required object 6072h:00 max torque (the gearhead's limit) "
+                     "is missing: SDO abort 0x06020000"),
+            std::string::npos)
+      << err;
+  // The RPDO1 watchdog: the record is there, its sub-index is not.
+  EXPECT_NE(err.find("required object 1400h:05 RPDO1 communication (event timer: the RPDO1 watchdog) is missing: SDO "
+                     "abort 0x06090011"),
+            std::string::npos)
+      << err;
+  const std::string refusal = err.substr(std::min(err.find("the bench refused the run:"), err.size()));
+  EXPECT_EQ(refusal.find("1016h:01"), std::string::npos) << "optional objects are no reason to refuse:\n" << refusal;
+}
+
+// (a) The standard objects the cia402 profile requires, none of its optional ones: the run walks with
+// those features off, each said once per drive and in the report; 1016h:01 is never written.
+TEST(DriveProfileRun, ASlaveWithoutTheOptionalObjectsRunsWithThoseFeaturesOff) {
+  const test::TestDirectory dir("profile-bench-objects");
+  const SlaveRun run = run_against_slave(dir, "--objects bench", kCia402Bench);
+  expect_walked(run);
+  if (!run.summary.is_object()) return;
+  std::string features;
+  for (const auto& line : run.summary["features_off"]) features += line.get<std::string>() + "\n";
+  for (const char* expected :
+       {"knee (node 1, profile cia402): optional object 1016h:01 consumer heartbeat time (the master's heartbeat) is "
+        "missing: SDO abort 0x06020000 (object does not exist in the object dictionary): the drive does not watch the "
+        "master's heartbeat; the RPDO1 watchdog (1400h:05, 50 ms) stops it when the set-points stop",
+        "ankle_pf (node 2, profile cia402): optional object 60C2h:01", "ankle_ie (node 3, profile cia402): optional object 6065h:00",
+        "optional object 6080h:00", "optional object 605Ah:00", "optional object 1018h:02",
+        "ankle_ie (node 3, profile cia402): the motor current is not measured"}) {
+    EXPECT_NE(features.find(expected), std::string::npos) << expected << "\nin:\n" << features;
+  }
+  const std::set<std::string> names = check_names(run);
+  EXPECT_EQ(names.count("drive_temperature_knee"), 0u) << "a cia402 drive's temperature is not measured";
+  // No SDO download of 1016h:01 (23 16 10 01) to any node: the object was found missing before.
+  EXPECT_EQ(run.bus_log.find("#23161001"), std::string::npos);
+  EXPECT_NE(run.bus_log.find("#2B17100064"), std::string::npos) << "1017h is written (100 ms)";
+}
+
+// (a) The default profile (epos4) on a drive without maxon's objects: refused, naming 30D1h:02 (mapped
+// into TPDO2, so required), while 3201h:02 and 3001h:02 would only turn their features off.
+TEST(DriveProfileRun, TheEpos4ProfileOnAGenericDriveIsRefusedForItsMappedManufacturerObject) {
+  const test::TestDirectory dir("profile-epos4-generic");
+  const SlaveRun run = run_against_slave(dir, "--objects full", "");
+  EXPECT_EQ(run.cli.exit_code, 2) << run.cli.err;
+  EXPECT_NE(run.cli.err.find("knee (node 1, profile epos4): required object 30D1h:02 current actual value (maxon, "
+                             "TPDO2) is missing: SDO abort 0x06020000"),
+            std::string::npos)
+      << run.cli.err;
+  EXPECT_EQ(run.cli.err.find("required object 3201h:02"), std::string::npos) << run.cli.err;
+}
+
+// (b) The slave's counter stands at +30 000 increments at power-on (44 deg at ankle_ie, outside its
+// hard range): the daemon homes every joint at the home pose and walks the seed swing; no hard-limit
+// judgement is made on the raw count before (before 148a5c4 this stopped in configure: hard_limit).
+TEST(DriveProfileRun, BAPositionCounterAt30000AtPowerOnIsHomedAndTheSwingWalked) {
+  const test::TestDirectory dir("profile-offset-counter");
+  const SlaveRun run = run_against_slave(dir, "--objects full --initial-position 30000", kCia402Bench);
+  expect_walked(run);
+}
+
+// (b) An absolute encoder: the bench file's stored offset holds from the first TPDO1 and no homing
+// replaces it. With the offset the counter's (joint angle 0) the run walks; with a wrong one the angle
+// is judged at once and the run stops on the hard limit before any drive is enabled.
+TEST(DriveProfileRun, BAnAbsoluteEncodersStoredOffsetHoldsFromTheStart) {
+  const auto bench = [](int offset) {
+    const std::string node = ", profile: cia402, absolute_encoder: true, home_offset_counts: " + std::to_string(offset) + "}\n";
+    return "nodes:\n  knee: {id: 1" + node + "  ankle_pf: {id: 2" + node + "  ankle_ie: {id: 3" + node;
+  };
+  {
+    const test::TestDirectory dir("profile-absolute-right");
+    const SlaveRun run = run_against_slave(dir, "--objects full --initial-position 30000", bench(30000));
+    expect_walked(run);
+  }
+  {
+    const test::TestDirectory dir("profile-absolute-wrong");
+    const SlaveRun run = run_against_slave(dir, "--objects full --initial-position 30000", bench(-30000));
+    EXPECT_EQ(run.cli.exit_code, 3) << run.cli.err;
+    ASSERT_TRUE(run.summary.is_object()) << run.cli.err;
+    EXPECT_EQ(run.summary["stop"]["reason"], "hard_limit") << run.summary["stop"].dump();
+    for (const auto& phase : run.summary["phases"]) EXPECT_NE(phase["phase"], "enable") << "stopped before enabling";
+  }
+}
+
+// (c) A slave as some real ones are: SDO answers 20 ms late, uploads segmented where expedited would
+// do, a boot-up sent twice (the second lands in the daemon's probe of the objects). It still
+// configures and walks.
+TEST(DriveProfileRun, CALateSegmentedTwiceBootingSlaveStillConfiguresAndRuns) {
+  const test::TestDirectory dir("profile-quirky");
+  const SlaveRun run = run_against_slave(dir, "--objects full --sdo-delay-ms 20 --segmented-uploads --boot-up-twice", kCia402Bench);
+  expect_walked(run);
+  // Segmented upload responses (scs 2, size indicated, not expedited: 41h) are on the bus.
+  EXPECT_NE(run.bus_log.find("581#41"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace legbench

@@ -69,4 +69,51 @@ TEST(BenchConfig, ErrorsNameFileLineAndKey) {
   EXPECT_NE(load_error(dir.path("nope.yaml")).find("cannot open"), std::string::npos);
 }
 
+// nodes: a joint's drive profile, identity and encoder (bench/run/drive_profile.h).
+TEST(BenchConfig, ANodeMayGiveItsDriveProfileIdentityAndAbsoluteEncoder) {
+  const legbench::test::TestDirectory dir("legbench_bench_config_profile_");
+  const std::string good = dir.write(
+      "good.yaml",
+      "nodes:\n  knee: {id: 5, profile: cia402, vendor_id: 0x1234}\n  ankle_pf: 6\n"
+      "  ankle_ie: {id: 7, product_code: 0x65500000, absolute_encoder: true, home_offset_counts: -30000}\n");
+  const BenchConfig config = load_bench_config(good);
+  using legbench::config::DriveProfileKind;
+  EXPECT_EQ(config.nodes[0], 5);
+  EXPECT_EQ(config.node_settings[0].profile, DriveProfileKind::cia402);
+  EXPECT_EQ(config.node_settings[0].vendor_id, 0x1234u);
+  EXPECT_EQ(config.node_settings[1].profile, DriveProfileKind::epos4);
+  EXPECT_EQ(config.node_settings[1].vendor_id, legbench::config::kMaxonVendorId);
+  EXPECT_FALSE(config.node_settings[1].product_code.has_value());
+  EXPECT_EQ(config.node_settings[2].product_code, 0x65500000u);
+  EXPECT_TRUE(config.node_settings[2].absolute_encoder);
+  EXPECT_EQ(config.node_settings[2].home_offset_counts, -30000);
+  // A cia402 drive's vendor is not checked unless the file says so.
+  const std::string any = dir.write("any.yaml", "nodes: {knee: {id: 1, profile: cia402}, ankle_pf: 2, ankle_ie: 3}\n");
+  EXPECT_FALSE(load_bench_config(any).node_settings[0].vendor_id.has_value());
+
+  const auto error = [&](const std::string& name, const std::string& nodes) {
+    return load_error(dir.write(name, "nodes:\n  knee: 1\n  ankle_pf: 2\n  ankle_ie: " + nodes + "\n"));
+  };
+  const std::string path = (dir.dir() / "p.yaml").string();
+  EXPECT_EQ(error("p.yaml", "{id: 3, profile: epos5}"),
+            path + ":4:30: nodes.ankle_ie.profile: must be epos4 or cia402 (got 'epos5'; docs/drive-profiles.md)");
+  EXPECT_EQ(error("q.yaml", "{id: 3, profil: epos4}"),
+            (dir.dir() / "q.yaml").string() + ":4:21: nodes.ankle_ie.profil: unknown key 'profil' (did you mean 'profile'?)");
+  EXPECT_EQ(error("r.yaml", "{id: 3, vendor_id: 0xFFFFFFFFF}"),
+            (dir.dir() / "r.yaml").string() +
+                ":4:32: nodes.ankle_ie.vendor_id: must be a 32-bit unsigned integer, e.g. 0x000000FB (got '0xFFFFFFFFF')");
+  EXPECT_EQ(error("s.yaml", "{id: 3, home_offset_counts: 5}"),
+            (dir.dir() / "s.yaml").string() +
+                ":4:41: nodes.ankle_ie.home_offset_counts: applies to an absolute encoder only: set absolute_encoder: "
+                "true, or remove it (an incremental encoder is homed at the start pose of every run)");
+  EXPECT_NE(error("t.yaml", "{id: 3, absolute_encoder: true}").find(":4:13: nodes.ankle_ie.home_offset_counts: missing required key"),
+            std::string::npos)
+      << error("t.yaml", "{id: 3, absolute_encoder: true}");
+  EXPECT_EQ(error("u.yaml", "{profile: cia402}").rfind((dir.dir() / "u.yaml").string() + ":4:13: nodes.ankle_ie.id: missing", 0), 0u)
+      << error("u.yaml", "{profile: cia402}");
+  EXPECT_EQ(error("v.yaml", "{id: 3, absolute_encoder: true, home_offset_counts: 3000000000}"),
+            (dir.dir() / "v.yaml").string() +
+                ":4:65: nodes.ankle_ie.home_offset_counts: must fit 6064h (a 32-bit signed count; got 3000000000)");
+}
+
 }  // namespace

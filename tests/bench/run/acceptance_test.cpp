@@ -83,6 +83,28 @@ TEST(Acceptance, DriveTemperatureAgainstItsLimitAndNeverReadIsAFailure) {
   EXPECT_EQ(check(v, "drive_temperature_ankle_ie").measured, 0.0);
 }
 
+// A drive whose profile has no temperature or current object (drive_profile.h): "not measured", no
+// check at all, which is neither the failure of a drive that did not answer nor a pass.
+TEST(Acceptance, AQuantityTheDriveCannotReportIsNotMeasured) {
+  RunStatistics s;
+  s.gait_cycles = 1;
+  const RunFacts facts{.planned_gait_cycles = 1};
+  const auto named = [](const AcceptanceVerdict& v, const std::string& name) {
+    return std::any_of(v.checks.begin(), v.checks.end(), [&](const AcceptanceCheck& c) { return c.name == name; });
+  };
+  s.drive_temperature_recorded = true;
+  s.max_drive_temperature_C = {31.5, std::nullopt, 26.0};
+  s.temperature_measured = {true, false, true};
+  AcceptanceLimits limits;
+  limits.current_max_A = std::array<double, 3>{10.0, 10.0, 10.0};
+  s.current_measured = {false, true, true};
+  const AcceptanceVerdict v = evaluate_acceptance(limits, s, facts);
+  EXPECT_FALSE(named(v, "drive_temperature_ankle_pf"));
+  EXPECT_TRUE(named(v, "drive_temperature_knee"));
+  EXPECT_FALSE(named(v, "current_knee"));
+  EXPECT_TRUE(named(v, "current_ankle_pf"));
+}
+
 TEST(Acceptance, ASafeStopFailsTheRun) {
   RunStatistics s;
   s.add_tracking(JointVector::Zero(), JointVector::Zero());

@@ -78,6 +78,21 @@ TEST(Supervisor, APositionBeforeHomingIsNoJointAngleAndNotJudgedAgainstTheHardLi
   EXPECT_EQ(finding.joint, 2);
 }
 
+// The target before homing is the hold at the raw count (the loop sets it to the measurement): judged
+// against the soft limits it stopped a drive whose counter stood at 30 000 at power-on.
+TEST(Supervisor, ATargetBeforeHomingIsNoJointAngleAndNotJudgedAgainstTheSoftLimits) {
+  CycleObservation o = nominal();
+  o.tracking = false;
+  o.actual_rad[2] = 0.1;
+  o.target_rad[2] = 0.7669;
+  o.position_homed = {true, true, false};
+  EXPECT_FALSE(supervise(default_supervisor_limits(), o));
+  o.position_homed[2] = true;
+  const Finding finding = supervise(default_supervisor_limits(), o);
+  EXPECT_EQ(finding.reason, StopReason::soft_limit);
+  EXPECT_EQ(finding.joint, 2);
+}
+
 TEST(Supervisor, CausesComeBeforeTheirSymptoms) {
   CycleObservation o = nominal();
   o.bus = BusCondition::bus_off;

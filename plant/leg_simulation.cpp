@@ -266,6 +266,13 @@ JointVector LegSimulation::accelerations(const JointVector& joint_torques_Nm, do
   return a.tail<3>();
 }
 
+void LegSimulation::set_treadmill_speed(double speed_mps) {
+  if (!std::isfinite(speed_mps)) throw std::invalid_argument("LegSimulation: the treadmill speed must be finite");
+  impl_->leg.force_inputs().ground.treadmill_speed_mps = speed_mps;
+}
+
+double LegSimulation::treadmill_speed_mps() const { return impl_->leg.force_inputs().ground.treadmill_speed_mps; }
+
 const SimulationOptions& LegSimulation::options() const { return impl_->opt; }
 double LegSimulation::axis_damping_Ns_per_m() const { return impl_->damping; }
 const LegModel& LegSimulation::model() const { return impl_->leg.model(); }

@@ -122,6 +122,11 @@ class LegSimulation {
   // vertical acceleration (free in loaded mode, else the prescribed one).
   JointVector accelerations(const JointVector& joint_torques_Nm, double* hip_y_mps2 = nullptr);
 
+  // The belt's speed from the next step on (held over a step; a treadmill that a bench speeds up and
+  // slows down, docs/bring-up.md). options().treadmill_speed_mps stays the speed it started with.
+  void set_treadmill_speed(double speed_mps);
+  double treadmill_speed_mps() const;
+
   const SimulationOptions& options() const;
   double axis_damping_Ns_per_m() const;  // the one in use
   const LegModel& model() const;

@@ -30,8 +30,27 @@ WarpSample WarpedHipMotion::extrapolated(double t_s) const noexcept {
   return w;
 }
 
-HipState WarpedHipMotion::at(double t_s) const { return warped(source_, extrapolated(t_s)); }
+void WarpedHipMotion::set_offset(double t_s, const HipOffset& offset) noexcept {
+  const double dt = t_s - t_offset_s_;
+  HipOffset next = offset;
+  next.lift_mps2 = dt > 0.0 ? (offset.lift_mps - offset_.lift_mps) / dt : 0.0;
+  // Rest to rest: once the lift has stopped moving, no acceleration is left over from the last change.
+  if (offset.lift_mps == 0.0 && offset_.lift_mps == 0.0) next.lift_mps2 = 0.0;
+  offset_ = next;
+  t_offset_s_ = t_s;
+}
 
-double WarpedHipMotion::weight_fraction(double t_s) const { return source_.weight_fraction(extrapolated(t_s).tau_s); }
+HipState WarpedHipMotion::at(double t_s) const {
+  const double dt = t_s - t_offset_s_;
+  HipOffset now = offset_;
+  now.lift_m += offset_.lift_mps * dt + 0.5 * offset_.lift_mps2 * dt * dt;
+  now.lift_mps += offset_.lift_mps2 * dt;
+  return offset_hip(warped(source_, extrapolated(t_s)), now);
+}
+
+double WarpedHipMotion::weight_fraction(double t_s) const {
+  const double w = offset_.weight_scale * source_.weight_fraction(extrapolated(t_s).tau_s);
+  return w < 0.0 ? 0.0 : (w > 1.0 ? 1.0 : w);
+}
 
 }  // namespace legbench::plant

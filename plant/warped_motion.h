@@ -6,6 +6,7 @@
 // that follows the scenario time the daemon sends it) uses WarpedHipMotion. Allocation-free.
 
 #include "plant/hip_motion.h"
+#include "plant/hip_offset.h"
 #include "plant/joint_trajectory.h"
 #include "plant/time_warp.h"
 
@@ -27,6 +28,11 @@ class WarpedHipMotion final : public HipMotionSource {
     warp_ = warp;
   }
   const WarpSample& warp() const { return warp_; }
+  // The bring-up's offset (hip_offset.h) from time t_s on, its lift extrapolated with its rate; the
+  // acceleration is the change of rate since the last set, over the time between (the robot has no
+  // other). Before the first set: none (the identity), unless the owner sets one before the plant starts.
+  void set_offset(double t_s, const HipOffset& offset) noexcept;
+  const HipOffset& offset() const { return offset_; }
 
   HipState at(double t_s) const override;
   double weight_fraction(double t_s) const override;
@@ -37,6 +43,8 @@ class WarpedHipMotion final : public HipMotionSource {
   const HipMotionSource& source_;
   double t_set_s_ = 0.0;
   WarpSample warp_{};
+  double t_offset_s_ = 0.0;
+  HipOffset offset_{};
 };
 
 }  // namespace legbench::plant

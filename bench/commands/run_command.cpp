@@ -38,6 +38,7 @@
 #include "bench/loop/realtime_setup.h"
 #include "bench/run/acceptance.h"
 #include "bench/gnuplot.h"
+#include "bench/run/bring_up_check.h"
 #include "bench/run/bench_loop.h"
 #include "bench/run/bus_log.h"
 #include "bench/run/html_report.h"
@@ -266,8 +267,8 @@ void recording_losses_into(bench::RunStatistics& statistics, const bench::RunRec
 bool refused_before_enable(const bench::LoopOutcome& outcome) {
   if (outcome.setup_error.empty()) return false;
   return std::none_of(outcome.phases.begin(), outcome.phases.end(), [](const bench::PhaseSpan& p) {
-    return p.phase == bench::RunPhase::enable || p.phase == bench::RunPhase::ramp || p.phase == bench::RunPhase::gait ||
-           p.phase == bench::RunPhase::rest || p.phase == bench::RunPhase::disable;
+    return p.phase == bench::RunPhase::enable || p.phase == bench::RunPhase::ramp || p.phase == bench::RunPhase::load ||
+           p.phase == bench::RunPhase::gait || p.phase == bench::RunPhase::rest || p.phase == bench::RunPhase::disable;
   });
 }
 
@@ -324,6 +325,12 @@ int run_daemon(const RunOptions& options) {
   if (!bench.embedded() && !options.plant.empty()) {
     throw config::ConfigError("--plant: changes the embedded emulator's leg; with --bus " + bench.bus + " there is none");
   }
+  // A scenario the bench cannot bring up (a start pose beyond a joint's range, a ground the lifted foot
+  // does not clear, a belt too fast) is refused here, before the bus is opened (bench/run/bring_up_check.h).
+  bench::check_bring_up(scenario, bench,
+                        bench::plan_bring_up(scenario, bench,
+                                             bench.embedded() ? bench::embedded_home_angles(scenario)
+                                                              : plant::JointVector::Zero()));
   const plant::LegParameters emulated_leg =
       options.plant.empty() ? scenario.parameters : config::load_leg_overrides(options.plant, scenario.parameters, bench.drives);
   std::vector<emulator::FaultSpec> faults;

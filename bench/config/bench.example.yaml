@@ -17,3 +17,8 @@ realtime:
   cpu: 1
   lock_memory: true
 lead_in_s: 0.5
+bring_up:                    # docs/bring-up.md
+  foot_clearance_m: 0.03     # the sole's clearance from connect to the end of ramp (the hip robot lifts)
+  hip_lift_max_m: 0.25       # the hip robot's vertical travel above the scenario's start
+  load_s: 1.5                # lifted -> the scenario's state at t = 0 (minimum-jerk)
+  treadmill_speed_max_mps: 2

@@ -39,6 +39,25 @@ double degrees_in(const YamlMap& map, std::string_view key, double current_rad, 
   return value * kDegToRad;
 }
 
+// A number within [min, max] (min excluded when open_min), or the key's error.
+double number_in(const YamlMap& map, std::string_view key, double min, double max, bool open_min, std::string_view unit) {
+  const double value = map.number(key);
+  if (!((open_min ? value > min : value >= min) && value <= max)) {
+    map.fail(key, std::string("must be ") + (open_min ? "> " : "at least ") + plant::number_text(min) + " and at most " +
+                      plant::number_text(max) + " " + std::string(unit) + " (got " + plant::number_text(value) + ")");
+  }
+  return value;
+}
+
+void parse_bring_up(const YamlMap& map, BringUpSettings& out) {
+  if (map.has("foot_clearance_m")) out.foot_clearance_m = number_in(map, "foot_clearance_m", 0.0, 0.2, false, "m");
+  if (map.has("hip_lift_max_m")) out.hip_lift_max_m = number_in(map, "hip_lift_max_m", 0.0, 1.0, false, "m");
+  if (map.has("load_s")) out.load_s = number_in(map, "load_s", 0.2, 30.0, false, "s");
+  if (map.has("treadmill_speed_max_mps")) {
+    out.treadmill_speed_max_mps = number_in(map, "treadmill_speed_max_mps", 0.0, 10.0, false, "m/s");
+  }
+}
+
 void parse_limits(const YamlMap& limits, BenchLimits& out) {
   // The joints move within about 130 deg (config::kJointRangesDeg): a threshold beyond 45 deg protects
   // nothing; the ramp's speed bounds its duration (at 1 deg/s the longest ramp takes about 2 minutes).
@@ -67,7 +86,7 @@ BenchConfig parse_bench_config(const std::string& yaml_text, const std::string& 
   const YAML::Node document = parse_yaml(yaml_text, file);
   const YamlMap root(file, document, "",
                      {"bench", "bus", "sync_period_ms", "nodes", "hip_node", "drives", "limits", "realtime",
-                      "lead_in_s"});
+                      "lead_in_s", "bring_up"});
   BenchConfig config = default_bench_config();
   config.source = display_name;
   if (root.has("bench")) {
@@ -123,6 +142,10 @@ BenchConfig parse_bench_config(const std::string& yaml_text, const std::string& 
       root.fail("lead_in_s", "must be > 0 and at most 10 s (got " + plant::number_text(config.lead_in_s) + ")");
     }
   }
+  if (root.has("bring_up")) parse_bring_up(YamlMap(file, root.get("bring_up"), "bring_up",
+                                                    {"foot_clearance_m", "hip_lift_max_m", "load_s",
+                                                     "treadmill_speed_max_mps"}),
+                                            config.bring_up);
   return config;
 }
 

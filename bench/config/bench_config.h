@@ -25,6 +25,11 @@
 //     cpu: -1                     # pin the loop thread to this CPU (-1 = no affinity)
 //     lock_memory: true           # mlockall
 //   lead_in_s: 0.5                # the gait's warped start and stop (bench/run/time_warp.h)
+//   bring_up:                     # how the hip robot brings the leg up (docs/bring-up.md)
+//     foot_clearance_m: 0.03      # the sole's clearance above the ground from connect to the end of ramp
+//     hip_lift_max_m: 0.25        # the hip robot's travel above the scenario's start height
+//     load_s: 1.5                 # the load phase (lifted -> the scenario's state at t = 0), >= 0.2 s
+//     treadmill_speed_max_mps: 2  # the fastest belt the bench runs
 //
 // Errors: ConfigError "FILE:LINE:COL: key.path: message".
 
@@ -56,6 +61,14 @@ struct RealtimeSettings {
   bool lock_memory = true;
 };
 
+// The bring-up of the leg by the hip robot and the treadmill (bench/run/bring_up.h, docs/bring-up.md).
+struct BringUpSettings {
+  double foot_clearance_m = 0.03;       // from connect to the end of ramp, the sole stays this far up
+  double hip_lift_max_m = 0.25;         // the robot's vertical travel above the scenario's hip at t = 0
+  double load_s = 1.5;                  // the load phase when there is something to blend
+  double treadmill_speed_max_mps = 2.0;  // the belt's top speed
+};
+
 struct BenchConfig {
   std::string bench;  // empty: the host name
   std::string bus = kEmbeddedBus;
@@ -67,6 +80,7 @@ struct BenchConfig {
   BenchLimits limits;
   RealtimeSettings realtime;
   double lead_in_s = 0.5;
+  BringUpSettings bring_up;
   std::string source;  // the file, or "(defaults)"
 
   bool embedded() const { return bus == kEmbeddedBus; }

@@ -141,7 +141,19 @@ ViaPointTrajectory parse_path(const std::string& file, const YAML::Node& node, c
   }
 }
 
-plant::JointTrajectory parse_joints(const YamlMap& trajectory, TrajectoryMode mode, double cycle_s) {
+// The value of a path's first via-point (t = 0), where a start pose the bench refuses is written; the
+// path itself when it has no such item (the parse has already refused that).
+KeyLocation start_location(const std::string& file, const YAML::Node& path_node, const std::string& path) {
+  YAML::Node points = path_node;
+  if (points.IsMap() && points["points"]) points = points["points"];
+  if (points.IsSequence() && points.size() > 0 && points[0].IsSequence() && points[0].size() == 2) {
+    return {format_location(file, points[0][1].Mark()), path};
+  }
+  return {format_location(file, path_node.Mark()), path};
+}
+
+plant::JointTrajectory parse_joints(const YamlMap& trajectory, TrajectoryMode mode, double cycle_s,
+                                    ScenarioLocations& locations) {
   const std::string& file = trajectory.file();
   const YamlMap joints(file, trajectory.require("joints"), trajectory.path("joints"),
                        {plant::kJointNames[0], plant::kJointNames[1], plant::kJointNames[2]});
@@ -157,6 +169,7 @@ plant::JointTrajectory parse_joints(const YamlMap& trajectory, TrajectoryMode mo
     spec.range_owner = std::string("the ") + joint + "'s range";
     parsed.push_back(parse_path(file, joints.require(joint, "every joint needs a trajectory"), joints.path(joint), mode,
                                 cycle_s, spec));
+    locations.joint_start[i] = start_location(file, joints.get(joint), joints.path(joint));
   }
   return plant::JointTrajectory(std::move(parsed[0]), std::move(parsed[1]), std::move(parsed[2]));
 }
@@ -234,10 +247,16 @@ HipScenario parse_hip(const std::string& file, const YAML::Node& node, Trajector
   return out;
 }
 
-ContactScenario parse_contact(const std::string& file, const YAML::Node& node) {
+ContactScenario parse_contact(const std::string& file, const YAML::Node& node, ScenarioLocations& locations) {
   const YamlMap contact(file, node, "contact", {"ground_y_m", "treadmill_speed_mps"});
   ContactScenario out;
+  // An absent speed (0) is never refused; the map is named for completeness.
+  locations.treadmill_speed_mps = {format_location(file, contact.has("treadmill_speed_mps")
+                                                             ? contact.get("treadmill_speed_mps").Mark()
+                                                             : node.Mark()),
+                                   contact.path("treadmill_speed_mps")};
   out.ground_y_m = contact.number("ground_y_m");
+  locations.ground_y_m = {format_location(file, contact.get("ground_y_m").Mark()), contact.path("ground_y_m")};
   // World y = 0 is the hip's height; the leg reaches 0.87 m below it to the ankle (thigh + shank). A
   // ground above -0.5 m would stand inside any leg the bench carries, and one more than 3 m down is no
   // ground at all (the plant would be asked for a contact that never comes, or one it cannot solve).
@@ -457,7 +476,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& display
   TrajectoryMode mode = TrajectoryMode::cubic_rest;
   if (trajectory.has("mode")) mode = parse_mode(file, trajectory.get("mode"), trajectory.path("mode"));
 
-  Scenario scenario(parse_joints(trajectory, mode, cycle_s));
+  ScenarioLocations locations;
+  Scenario scenario(parse_joints(trajectory, mode, cycle_s, locations));
   scenario.source = display_name;
   // The name names the run folder, the figures' titles and the DDS topics' run id: a plain file name.
   // Without one, the file's stem made plain.
@@ -472,7 +492,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& display
   scenario.sample_period_s = period;
   scenario.trajectory_mode = mode;
   if (root.has("hip")) scenario.hip = parse_hip(file, root.get("hip"), mode, cycle_s);
-  if (root.has("contact")) scenario.contact = parse_contact(file, root.get("contact"));
+  if (root.has("contact")) scenario.contact = parse_contact(file, root.get("contact"), locations);
+  scenario.locations = std::move(locations);
   if (root.has("acceptance")) scenario.acceptance = parse_acceptance(file, root.get("acceptance"));
   if (root.has("control")) scenario.control = parse_control(file, root.get("control"));
   if (root.has("parameters")) {

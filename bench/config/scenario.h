@@ -174,6 +174,19 @@ struct ControlScenario {
   static constexpr double kPerDeg = 180.0 / std::numbers::pi;  // a gain per degree, as one per radian
 };
 
+// Where the keys that the bench's bring-up check judges (bench/run/bring_up_check.h) are written, as
+// "FILE:LINE:COL", so that a scenario refused after parsing still names its place. Empty for a scenario
+// made in code (the check then names the file).
+struct KeyLocation {
+  std::string where;     // FILE:LINE:COL
+  std::string key_path;  // e.g. contact.ground_y_m
+};
+struct ScenarioLocations {
+  std::array<KeyLocation, plant::kJointCount> joint_start;  // each joint's first via-point (t = 0)
+  KeyLocation ground_y_m;
+  KeyLocation treadmill_speed_mps;
+};
+
 struct Scenario {
   explicit Scenario(plant::JointTrajectory joint_trajectory) : joints(std::move(joint_trajectory)) {}
 
@@ -191,6 +204,7 @@ struct Scenario {
   bool reflected_inertia = false;          // parameters.reflected_inertia: true (values from drives.yaml)
   AcceptanceLimits acceptance;
   ControlScenario control;
+  ScenarioLocations locations;
 
   double duration_s() const { return cycles * cycle_s; }
   // Samples at t = k sample_period_s, k = 0 .. round(duration / period): both ends included.

@@ -14,9 +14,9 @@ namespace {
 constexpr std::array<const char*, telemetry::kJointCount> kJoints = {"knee", "ankle_pf", "ankle_ie"};
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-// The following error means something only while the drives follow set-points (ramp, gait, rest);
+// The following error means something only while the drives follow set-points (ramp, load, gait, rest);
 // before, the target is the scenario's start while the leg hangs where it was: no point to plot.
-bool tracking_phase(std::string_view phase) { return phase == "ramp" || phase == "gait" || phase == "rest"; }
+bool tracking_phase(std::string_view phase) { return phase == "ramp" || phase == "load" || phase == "gait" || phase == "rest"; }
 
 void joint_values(double target_rad, double actual_rad, double torque_command_Nm, double torque_Nm, double current_A,
                   bool tracking, std::span<double> out) {

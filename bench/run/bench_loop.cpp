@@ -12,7 +12,9 @@
 #include <poll.h>
 
 #include "drivers/cia402/objects.h"
+#include "drivers/hip/hip_bring_up_pdo.h"
 #include "drivers/hip/hip_time_pdo.h"
+#include "plant/hip_offset.h"
 #include "plant/warped_motion.h"
 
 namespace legbench::bench {
@@ -135,6 +137,7 @@ BenchLoop::BenchLoop(const LoopParts& parts, const LoopSettings& settings)
       control_(scenario_.control, bench_.drives, max_torques(parts), period_s_),
       hip_(scenario_.hip_motion()),
       warp_(gait_duration_s(settings), std::min(bench_.lead_in_s, gait_duration_s(settings))),
+      bring_up_(plan_bring_up(scenario_, bench_, settings.home_angles_rad)),
       limits_(default_supervisor_limits(bench_.limits.hard_margin_rad)),
       temperature_poll_(parts.master, drive_nodes(parts), settings.temperature_read_period_s, period_s_) {
   for (int j = 0; j < kJointCount; ++j) {
@@ -371,6 +374,14 @@ void BenchLoop::hold_measured() {
   }
 }
 
+void BenchLoop::send_bring_up(const hip::BringUpSetPoint& set_point) {
+  // Every cycle of every phase, one period ahead like the clock: the robot is told it is to stay lifted
+  // from the first cycle on, not only once the drives move (docs/bring-up.md).
+  const auto node = canopen::NodeId::from(static_cast<unsigned>(bench_.hip_node));
+  if (!node) return;
+  (void)parts_.bus.send(hip::encode_bring_up(*node, set_point));  // a dropped one: the robot extrapolates
+}
+
 void BenchLoop::send_scenario_clock(const plant::WarpSample& warp) {
   // The clock sent now is the hip's for the next SYNC (one period ahead); the one sent a cycle ago is
   // the scenario time of now, which the recording holds.
@@ -388,6 +399,7 @@ bool BenchLoop::step_phase() {
   const double T = period_s_;
   const bool first = !phase_started_;
   phase_started_ = true;
+  if (current_ <= RunPhase::ramp) send_bring_up(lifted_set_point(bring_up_));
   switch (current_) {
     case RunPhase::connect:
       if (first) {
@@ -454,8 +466,8 @@ bool BenchLoop::step_phase() {
       if (all_drives(&master::Cia402Drive::enabled)) {
         ramp_.emplace(measured(), scenario_.joints.sample(0.0).q,
                       plant::JointVector::Constant(bench_.limits.ramp_speed_radps), kMinRampDuration_s);
-        planned_cycles_.store(cycle_index_ + cycles_for(ramp_->duration_s()) + outcome_.planned_gait_cycles +
-                                  cycles_for(settings_.rest_s),
+        planned_cycles_.store(cycle_index_ + cycles_for(ramp_->duration_s()) + cycles_for(bring_up_.load_s) +
+                                  outcome_.planned_gait_cycles + cycles_for(settings_.rest_s),
                               std::memory_order_relaxed);
         enter(RunPhase::ramp);
       } else if (t > settings_.enable_timeout_s) {
@@ -465,10 +477,22 @@ bool BenchLoop::step_phase() {
       }
       return true;
     case RunPhase::ramp: {
-      const plant::HipState hip = plant::warped(hip_, warp_.at(0.0));
+      const plant::HipState hip = plant::offset_hip(plant::warped(hip_, warp_.at(0.0)), to_offset(lifted_set_point(bring_up_)));
       write_set_points(ramp_->at(t + kTargetLeadPeriods * T), ramp_->at(t + kFeedforwardLeadPeriods * T), hip, true);
       send_scenario_clock(warp_.at(0.0));
-      if (t + kTargetLeadPeriods * T >= ramp_->duration_s()) {
+      if (t + kTargetLeadPeriods * T >= ramp_->duration_s()) enter(RunPhase::load);
+      return true;
+    }
+    case RunPhase::load: {
+      // The joints hold the start pose (the ramp's end); the hip robot's set-point, sent one period
+      // ahead as the clock is, reaches the scenario's state at t = 0 with the last cycle of the load.
+      const JointReference still = ramp_->at(ramp_->duration_s());
+      const plant::HipState hip =
+          plant::offset_hip(plant::warped(hip_, warp_.at(0.0)), load_offset(bring_up_, t + kFeedforwardLeadPeriods * T));
+      write_set_points(still, still, hip, true);
+      send_bring_up(load_set_point(bring_up_, t + kScenarioClockLeadPeriods * T));
+      send_scenario_clock(warp_.at(0.0));
+      if (t + kScenarioClockLeadPeriods * T >= bring_up_.load_s) {
         enter(RunPhase::gait);
         gait_start_ = cycle_index_;
       }
@@ -480,7 +504,9 @@ bool BenchLoop::step_phase() {
       const plant::WarpSample torque_warp = warp_.at(t + kFeedforwardLeadPeriods * T);
       reference_ = plant::warped(scenario_.joints, target_warp);
       write_set_points(reference_, plant::warped(scenario_.joints, torque_warp), plant::warped(hip_, torque_warp), true);
-      send_scenario_clock(warp_.at(t + kScenarioClockLeadPeriods * T));
+      const plant::WarpSample clock = warp_.at(t + kScenarioClockLeadPeriods * T);
+      send_bring_up(gait_set_point(bring_up_, clock.rate));
+      send_scenario_clock(clock);
       const double done = std::min(1.0, t / warp_.run_duration_s());
       progress_.store(kProgressBeforeGait + (kProgressAfterGait - kProgressBeforeGait) * done, std::memory_order_relaxed);
       if (t + kTargetLeadPeriods * T >= warp_.run_duration_s()) {
@@ -494,6 +520,7 @@ bool BenchLoop::step_phase() {
       plant::JointTrajectorySample still;
       still.q = rest_pose_;
       write_set_points(still, still, plant::warped(hip_, end), true);
+      send_bring_up(gait_set_point(bring_up_, end.rate));
       send_scenario_clock(end);
       if (t >= settings_.rest_s) enter(RunPhase::disable);
       return true;
@@ -503,6 +530,7 @@ bool BenchLoop::step_phase() {
         for (master::Cia402Drive* drive : parts_.drives) drive->disable();
       }
       hold_measured();
+      send_bring_up(gait_set_point(bring_up_, 0.0));
       send_scenario_clock(warp_.at(warp_.run_duration_s()));
       if (planned_cycles_.load(std::memory_order_relaxed) < cycle_index_ + 1) {
         planned_cycles_.store(cycle_index_ + 1, std::memory_order_relaxed);

@@ -7,7 +7,10 @@
 //   home       each drive's units are homed at the bench's home angle (homing on the current position,
 //              in the master: cia402::homed)
 //   enable     CiA 402 walk to Operation enabled, the target held at the measured pose
-//   ramp       a rest-to-rest move from the measured pose to the scenario's start pose (bench/run/pose_ramp.h)
+//   ramp       a rest-to-rest move from the measured pose to the scenario's start pose (bench/run/pose_ramp.h),
+//              the hip robot holding the hip lifted (the foot clear), the weight off and the belt still
+//   load       the start pose held while the hip robot blends into the scenario's state at t = 0 (the foot
+//              down, then the weight on) and the belt speeds up (bench/run/bring_up.h)
 //   gait       the scenario on the warped clock (plant/time_warp.h): it starts and ends at rest
 //   rest       the end pose held for a moment, so the leg settles before the power goes off
 //   disable    CiA 402 walk down to Switch on disabled
@@ -53,6 +56,7 @@
 #include "bench/loop/cycle_stats.h"
 #include "bench/loop/loop_clock.h"
 #include "bench/run/acceptance.h"
+#include "bench/run/bring_up.h"
 #include "bench/run/feedforward_model.h"
 #include "bench/run/mode_control.h"
 #include "bench/run/phase_observer.h"
@@ -125,6 +129,7 @@ class BenchLoop {
   void request_stop() noexcept { stop_requested_.store(true, std::memory_order_relaxed); }
   RunPhase phase() const { return phase_.load(std::memory_order_relaxed); }
   std::uint64_t cycle() const { return cycle_.load(std::memory_order_relaxed); }
+  const BringUpPlan& bring_up() const { return bring_up_; }
   // 0..1 over the whole run as planned (connect .. disable).
   double progress() const { return progress_.load(std::memory_order_relaxed); }
   const loop::CycleStats& cycle_stats() const { return cycle_stats_; }
@@ -150,6 +155,7 @@ class BenchLoop {
   void disable_by_sdo_too();
   void wait_for_boot_ups();
   void send_scenario_clock(const plant::WarpSample& warp);
+  void send_bring_up(const hip::BringUpSetPoint& set_point);
   void record_cycle(const loop::CycleTiming& timing, double compute_us);
   void push_telemetry(std::int64_t run_time_ns);
   void post_event(telemetry::Severity severity, const char* source, std::uint32_t code, std::string_view text) noexcept;
@@ -167,6 +173,7 @@ class BenchLoop {
   ModeControl control_;
   plant::HipTrajectory hip_;
   plant::TimeWarp warp_;
+  BringUpPlan bring_up_;
   SupervisorLimits limits_;
   SafeStop safe_stop_;
   loop::CycleStats cycle_stats_;

@@ -1,10 +1,12 @@
 #include "bench/run/emulated_bench.h"
 
 #include <chrono>
+#include <optional>
 #include <utility>
 
 #include "drivers/can/bus_url.h"
 #include "drivers/canopen/emcy.h"
+#include "bench/run/bring_up.h"
 #include "plant/hip_trajectory.h"
 
 namespace legbench::bench {
@@ -20,6 +22,14 @@ EmulatedBench::EmulatedBench(const config::Scenario* scenario, const plant::LegP
   // The hip robot takes its scenario time from the daemon: before the gait the hip holds still, as the
   // daemon's own model of it does, and the load rides on the leg only when the scenario says.
   hip_ = std::make_unique<plant::WarpedHipMotion>(*hip_source_);
+  // The robot stands lifted with the weight off and the belt still before the daemon's first word, as
+  // a real bench is left between runs (docs/bring-up.md); the daemon's plan is the same, from the pose
+  // it homes the drives at, which is where this leg stands.
+  std::optional<BringUpPlan> bring_up;
+  if (scenario != nullptr) {
+    bring_up = plan_bring_up(*scenario, bench, options_.start_q);
+    hip_->set_offset(0.0, to_offset(lifted_set_point(*bring_up)));
+  }
   // In real time the emulated drives stand for hardware, which never lags behind a loaded host: just
   // below the loop's priority (when the bench asks for one and may have it).
   if (!options_.lockstep && bench.realtime.priority > 1) realtime_priority_ = bench.realtime.priority - 1;
@@ -28,7 +38,10 @@ EmulatedBench::EmulatedBench(const config::Scenario* scenario, const plant::LegP
   for (int j = 0; j < plant::kJointCount; ++j) emulated.nodes[j] = *canopen::NodeId::from(static_cast<unsigned>(bench.nodes[j]));
   emulated.faults = options_.faults;
   emulated.lockstep = options_.lockstep;
-  if (scenario != nullptr) emulated.physics.simulation = scenario->simulation_options();
+  if (scenario != nullptr) {
+    emulated.physics.simulation = scenario->simulation_options();
+    emulated.physics.simulation.treadmill_speed_mps = lifted_set_point(*bring_up).belt_mps;  // the daemon sets it
+  }
   const std::chrono::nanoseconds period = std::chrono::milliseconds(bench.sync_period_ms);
   emulated.physics.timing.period = period;
   emulated.start_q = options_.start_q;

@@ -7,7 +7,8 @@
 
 namespace legbench::bench {
 
-enum class RunPhase : std::uint8_t { connect, configure, home, enable, ramp, gait, rest, disable, report };
+// load: the hip robot puts the lifted leg into the scenario's state at t = 0 (bench/run/bring_up.h).
+enum class RunPhase : std::uint8_t { connect, configure, home, enable, ramp, load, gait, rest, disable, report };
 
 constexpr std::string_view to_string(RunPhase phase) {
   switch (phase) {
@@ -16,6 +17,7 @@ constexpr std::string_view to_string(RunPhase phase) {
     case RunPhase::home: return "home";
     case RunPhase::enable: return "enable";
     case RunPhase::ramp: return "ramp";
+    case RunPhase::load: return "load";
     case RunPhase::gait: return "gait";
     case RunPhase::rest: return "rest";
     case RunPhase::disable: return "disable";

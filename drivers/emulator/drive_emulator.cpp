@@ -192,6 +192,7 @@ void DriveEmulator::maybe_rebuild_physics() {
   const plant::PlantState state = physics_->plant_state();
   auto rebuilt = std::make_unique<DriveSetPhysics>(leg_, axis_configs_, hip_, options);
   rebuilt->reset(state.q, state.qd, state.t_s);
+  if (belt_mps_) rebuilt->set_treadmill_speed(*belt_mps_);
   physics_ = std::move(rebuilt);
   for (int i = 0; i < kAxisCount; ++i) drive(i).attach(&physics_->axis(i));
   period_ = *wanted;
@@ -214,6 +215,13 @@ void DriveEmulator::on_sync(FrameSink& out) {
     options_.hip_clock->set(physics_->plant_state().t_s,
                             plant::WarpSample{pending_clock_->tau_s, pending_clock_->rate, pending_clock_->rate_per_s});
     pending_clock_.reset();
+  }
+  if (pending_bring_up_ && options_.hip_clock != nullptr) {
+    const hip::BringUpSetPoint& b = *pending_bring_up_;
+    options_.hip_clock->set_offset(physics_->plant_state().t_s, plant::HipOffset{b.lift_m, b.lift_mps, 0.0, b.weight_scale});
+    physics_->set_treadmill_speed(b.belt_mps);
+    belt_mps_ = b.belt_mps;
+    pending_bring_up_.reset();
   }
   const AxisFeedbacks& feedback = physics_->step(commands_);
   if (options_.on_step) options_.on_step(physics_->plant_state(), period_ * static_cast<std::int64_t>(sync_count_));
@@ -240,6 +248,10 @@ void DriveEmulator::on_frame(const can::CanFrame& frame, nanoseconds now, FrameS
   if (options_.hip_clock_node) {
     if (const auto clock = hip::decode_scenario_clock(*options_.hip_clock_node, frame)) {
       pending_clock_ = clock;
+      return;
+    }
+    if (const auto bring_up = hip::decode_bring_up(*options_.hip_clock_node, frame)) {
+      pending_bring_up_ = bring_up;
       return;
     }
   }

@@ -44,6 +44,7 @@
 #include "plant/hip_motion.h"
 #include "plant/leg_parameters.h"
 #include "plant/warped_motion.h"
+#include "drivers/hip/hip_bring_up_pdo.h"
 #include "drivers/hip/hip_time_pdo.h"
 
 namespace legbench::emulator {
@@ -64,7 +65,10 @@ struct EmulatorOptions {
   double demand_velocity_feedforward = 1.0;
   // The hip-motion robot: scenario clock RPDOs to this node (drivers/hip/hip_time_pdo.h) set hip_clock,
   // which must be the hip source the emulator was given, at the next SYNC, as the drives latch theirs.
-  // Empty or null: the hip follows its source on the plant's own time.
+  // Empty or null: the hip follows its source on the plant's own time. The robot's bring-up set-points
+  // (drivers/hip/hip_bring_up_pdo.h) to the same node set hip_clock's offset and the belt's speed at the
+  // next SYNC too; until the first, the offset is whatever hip_clock was given and the belt runs at
+  // physics.simulation.treadmill_speed_mps.
   std::optional<canopen::NodeId> hip_clock_node;
   plant::WarpedHipMotion* hip_clock = nullptr;
   // After every physics step: the plant's state and the bus time of the SYNC it ran on (SYNCs counted x
@@ -147,6 +151,8 @@ class DriveEmulator {
   std::optional<std::chrono::nanoseconds> first_sync_;
   std::vector<PendingFault> faults_;
   std::optional<hip::ScenarioClock> pending_clock_;  // the hip robot's latest scenario clock, until the SYNC
+  std::optional<hip::BringUpSetPoint> pending_bring_up_;  // its latest bring-up set-point, until the SYNC
+  std::optional<double> belt_mps_;                        // the belt's speed as last set (kept over a rebuild)
   std::array<bool, kAxisCount> brake_until_fault_{};
   // Lockstep: the EMCYs the drives send after the physics step of a SYNC or from a timer (a fault the
   // step found, a heartbeat consumer's timeout) go out at the start of the next SYNC, before its TPDOs. Sent at once, it would race the

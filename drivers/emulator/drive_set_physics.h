@@ -115,6 +115,7 @@ class DriveSetPhysics {
   const plant::JointVector& joint_torques_Nm() const { return torques_; }
   const plant::LegModel& model() const { return model_; }
   const plant::LegSimulation& simulation() const { return simulation_; }
+  void set_treadmill_speed(double speed_mps) { simulation_.set_treadmill_speed(speed_mps); }
   const TickCounts& ticks() const { return ticks_; }
   const DriveAxis& axis(int index) const { return axes_[index]; }
   DriveAxis& axis(int index) { return axes_[index]; }

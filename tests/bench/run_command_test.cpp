@@ -194,7 +194,7 @@ TEST_F(RunCommand, AnAcceptanceRunPassesAndLeavesItsFolder) {
   EXPECT_TRUE(report["stop"].is_null());
   std::vector<std::string> phases;
   for (const auto& p : report["phases"]) phases.push_back(p["phase"]);
-  EXPECT_EQ(phases, (std::vector<std::string>{"connect", "configure", "home", "enable", "ramp", "gait", "rest", "disable"}));
+  EXPECT_EQ(phases, (std::vector<std::string>{"connect", "configure", "home", "enable", "ramp", "load", "gait", "rest", "disable"}));
   const nlohmann::json* knee = check(report, "following_error_knee");
   ASSERT_NE(knee, nullptr);
   EXPECT_GT((*knee)["measured"].get<double>(), 0.0);  // it was measured, not left at zero

@@ -182,7 +182,7 @@
 
   // The daemon's phases in their order: the page only moves forward (RunStatus, twice a second, may
   // come after the JointState that began the next phase).
-  const PHASES = ['connect', 'configure', 'home', 'enable', 'ramp', 'gait', 'rest', 'disable', 'report', 'done'];
+  const PHASES = ['connect', 'configure', 'home', 'enable', 'ramp', 'load', 'gait', 'rest', 'disable', 'report', 'done'];
   function notePhase(phase) {
     const last = state.phasesSeen[state.phasesSeen.length - 1];
     if (!phase || last === phase) return;

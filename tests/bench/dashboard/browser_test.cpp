@@ -44,7 +44,7 @@ constexpr int kRunTimeoutS = 240;       // a lockstep run's bound (timeout(1)), 
 constexpr int kWidth = 1400, kHeight = 1300;  // the README's screenshot
 
 // The phases of a run in order (bench/run/run_phase.h), then the page's own 'done' for the verdict.
-const std::vector<std::string> kPhaseOrder = {"connect", "configure", "home",    "enable", "ramp",
+const std::vector<std::string> kPhaseOrder = {"connect", "configure", "home",    "enable", "ramp",    "load",
                                               "gait",    "rest",      "disable", "report", "done"};
 
 // The build directory: the CLI is <build>/bin/legbench.

@@ -36,8 +36,10 @@ void check_bring_up(const config::Scenario& scenario, const config::BenchConfig&
   }
   if (plan.has_ground && plan.lift_m > bench.bring_up.hip_lift_max_m) {
     refuse(scenario, scenario.locations.ground_y_m, "contact.ground_y_m",
-           "the ground is above the lifted foot: the sole comes within " + millimetres(plan.min_ramp_clearance_m) +
-               " of it on the ramp to the start pose, so clearing it by " +
+           "the ground is above the lifted foot: on the ramp to the start pose the sole comes " +
+               (plan.min_ramp_clearance_m < 0.0 ? millimetres(-plan.min_ramp_clearance_m) + " into it"
+                                                : "within " + millimetres(plan.min_ramp_clearance_m) + " of it") +
+               ", so clearing it by " +
                millimetres(bench.bring_up.foot_clearance_m) + " (bring_up.foot_clearance_m) needs the hip " +
                millimetres(plan.lift_m) + " up; the hip robot lifts " + millimetres(bench.bring_up.hip_lift_max_m) +
                " (bring_up.hip_lift_max_m of " + bench.source + ")");

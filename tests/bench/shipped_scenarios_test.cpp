@@ -1,10 +1,11 @@
 // The scenarios the repository ships: each loads, and `legbench plant` finds every drive within its
-// ratings; the acceptance gait's stance keeps the promise of its generator (the foot moves with the
+// ratings; each keeps its verdict in a whole lockstep `legbench run` (none safe-stops); the acceptance gait's stance keeps the promise of its generator (the foot moves with the
 // belt and rests on the ground), checked with the C++ kinematics, not the generator's own.
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,24 @@ TEST(ShippedScenarios, EveryOneLoadsAndItsDrivesPass) {
     const CliRun run = run_legbench("plant scenarios/" + name, capture.dir());
     EXPECT_EQ(run.exit_code, 0) << run.err;
     EXPECT_NE(run.out.find("Motor selection: PASS"), std::string::npos) << run.out;
+  }
+}
+
+// The verdict of each shipped scenario's whole run (exit 0 PASS, 1 FAIL; never 3, a safe stop), as
+// measured before the load phase came in (level_walk could not run then: exit 3 in the ramp). natural_gait
+// and level_walk fail on the drives' continuous rating only (README, docs/bring-up.md).
+TEST(ShippedScenarios, EachRunKeepsItsVerdict) {
+  const std::map<std::string, int> expected{{"acceptance_gait.yaml", 0}, {"level_walk.yaml", 1}, {"natural_gait.yaml", 1},
+                                            {"seed_swing.yaml", 0},      {"seed_swing_hip.yaml", 0}};
+  const legbench::test::TestDirectory dir("legbench_shipped_runs_");
+  for (const std::string& name : shipped_scenarios()) {
+    SCOPED_TRACE(name);
+    const auto it = expected.find(name);
+    ASSERT_NE(it, expected.end()) << "a new shipped scenario: add its verdict here";
+    const CliRun run = run_legbench("run scenarios/" + name + " --lockstep --no-dds --quiet --out " +
+                                        legbench::test::shell_quote((dir.dir() / "runs").string()),
+                                    dir.dir());
+    EXPECT_EQ(run.exit_code, it->second) << run.err;
   }
 }
 

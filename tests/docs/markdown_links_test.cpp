@@ -22,10 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Pages that other branches add and this one links already. A page here may be missing; once it
-// exists its links and anchors are checked like any other. Remove an entry when its page has landed.
-const std::set<std::string> kPagesToCome = {"docs/drive-profiles.md", "docs/bring-up.md"};
-
 struct Link {
   int line = 0;
   std::string target;
@@ -197,7 +193,7 @@ std::vector<std::string> broken_links(const fs::path& root, const std::vector<st
       const fs::path target = path_part.empty() ? root / page : (root / page).parent_path() / path_part;
       const std::string in_repo = fs::relative(target.lexically_normal(), root).lexically_normal().string();
       if (!fs::exists(target)) {
-        if (!kPagesToCome.count(in_repo)) broken.push_back(where + "no such file or folder (" + in_repo + ")");
+        broken.push_back(where + "no such file or folder (" + in_repo + ")");
         continue;
       }
       if (in_repo.rfind("..", 0) == 0) {

@@ -123,10 +123,10 @@ AcceptanceVerdict evaluate_acceptance(const config::AcceptanceLimits& limits, co
     checks.push_back({"wakeup_latency_p999", s.wakeup_latency_p999_s * 1e6, limits.wakeup_latency_p999_max_s * 1e6, "us",
                       telemetry::check_state(s.wakeup_latency_p999_s <= limits.wakeup_latency_p999_max_s)});
   }
-  // As overruns: a lockstep exchange waits for every answer, so its 0 is no measurement either.
-  if (s.late_measurement_rows) {
-    checks.push_back(judged_or_not("late_tpdos", facts.real_time, static_cast<double>(*s.late_measurement_rows), 0.0,
-                                   "count", *s.late_measurement_rows == 0));
+  // Real time only, like the wake-up latency: a lockstep exchange waits for every answer.
+  if (facts.real_time && s.late_measurement_rows) {
+    checks.push_back({"late_tpdos", static_cast<double>(*s.late_measurement_rows), 0.0, "count",
+                      telemetry::check_state(*s.late_measurement_rows == 0)});
   }
   // Without a DDS writer (--no-dds) nothing was published, so nothing could be lost or counted.
   checks.push_back(judged_or_not("telemetry_loss", facts.telemetry_published, static_cast<double>(s.telemetry_loss),

@@ -36,7 +36,7 @@
 //                                 deadline to overrun: the count is 0 by construction)
 //   wakeup_latency_p999           us (real-time runs only)
 //   late_tpdos                    rows whose TPDO1 of some drive came after the next SYNC (limit 0; a
-//                                 timing check like the two above; not judged in lockstep, whose exchange
+//                                 timing check like the two above; real-time runs only: a lockstep exchange
 //                                 waits for every answer); only when the recording has measurement_age_cycles
 //   telemetry_loss                samples the DDS ring dropped; not judged without a DDS writer (--no-dds)
 //   recording_judged              the checks taken from the recording (motor duty, drive temperature, late TPDOs,

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/run_command.h"
+#include "tests/support/summary_checks.h"
 #include "tests/support/test_directory.h"
 
 namespace {
@@ -57,13 +58,7 @@ std::vector<std::string> phases_of(const nlohmann::json& summary) {
   return phases;
 }
 
-std::vector<std::string> failed_checks(const nlohmann::json& summary) {
-  std::vector<std::string> failed;
-  for (const auto& c : summary["verdict"]["checks"]) {
-    if (!c["passed"].get<bool>()) failed.push_back(c["name"]);
-  }
-  return failed;
-}
+using legbench::test::failed_checks;
 
 const std::vector<std::string> kPhases{"connect", "configure", "home", "enable", "ramp", "load", "gait", "rest", "disable"};
 

@@ -26,6 +26,7 @@
 #include "tests/support/background_process.h"
 #include "tests/support/legbench_child.h"
 #include "tests/support/run_command.h"
+#include "tests/support/summary_checks.h"
 #include "tests/support/test_directory.h"
 
 namespace legbench {
@@ -85,13 +86,7 @@ SlaveRun run_against_slave(const test::TestDirectory& dir, const std::string& sl
   return run;
 }
 
-std::vector<std::string> failed_checks(const SlaveRun& run) {
-  std::vector<std::string> failed;
-  for (const auto& check : run.summary["verdict"]["checks"]) {
-    if (!check["passed"].get<bool>()) failed.push_back(check["name"]);
-  }
-  return failed;
-}
+std::vector<std::string> failed_checks(const SlaveRun& run) { return legbench::test::failed_checks(run.summary); }
 
 std::set<std::string> check_names(const SlaveRun& run) {
   std::set<std::string> names;

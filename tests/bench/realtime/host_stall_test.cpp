@@ -67,7 +67,7 @@ TEST(HostStall, AStarvedEmbeddedBenchIsTheHostsTimingAndTheLegChecksHold) {
   EXPECT_TRUE(run.summary["stop"].is_null()) << run.summary["stop"].dump();
   int leg_checks = 0;
   for (const auto& c : run.summary["verdict"]["checks"]) {
-    if (kTimingChecks.count(c["name"]) != 0) continue;
+    if (kTimingChecks.count(c["name"]) != 0 || c["state"] == "not_judged") continue;  // telemetry_loss: --no-dds
     EXPECT_TRUE(c["passed"].get<bool>()) << c.dump();
     ++leg_checks;
   }

@@ -594,6 +594,8 @@ int run_daemon(const RunOptions& options) {
   }
   summary.bench_config = bench;
   summary.features_off = outcome.features_off;
+  summary.model_check_timing_excluded_rows = outcome.statistics.model_check_timing_excluded_rows;
+  summary.model_check_timing_excluded_from_s = outcome.statistics.model_check_timing_excluded_from_s;
   // The verdict and what the recording lost, again before each report file: a report file that cannot
   // be written is a loss too, and the files written after it say so.
   const auto update_verdict = [&] {

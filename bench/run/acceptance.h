@@ -86,6 +86,9 @@ struct RunStatistics {
   plant::JointVector torque_residual_rms_Nm = plant::JointVector::Zero();
   plant::JointVector torque_residual_peak_Nm = plant::JointVector::Zero();
   plant::JointVector torque_residual_fraction = plant::JointVector::Zero();
+  // Gait rows the model check left out for timing (model_check.h), and where each stretch starts, s.
+  std::size_t model_check_timing_excluded_rows = 0;
+  std::vector<double> model_check_timing_excluded_from_s;
   // The recording itself (run_recorder.h, recording_health.h): what it could not take, and whether the
   // checks above that come from it could be computed at all.
   std::uint64_t recording_lost = 0;

@@ -28,6 +28,8 @@ ModelCheckResult judge_recording(RunStatistics& statistics, const SamplesTable& 
   if (gait_rows > 0 && comparable) {
     statistics.model_check_coverage = static_cast<double>(check.samples) / static_cast<double>(gait_rows);
   }
+  statistics.model_check_timing_excluded_rows = check.timing_excluded_rows;
+  statistics.model_check_timing_excluded_from_s = check.timing_excluded_from_s;
   if (check.samples == 0) return check;
   statistics.model_checked = true;
   statistics.torque_residual_rms_Nm = check.rms_residual_Nm;

@@ -134,6 +134,8 @@ ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& 
   // Rows with a late TPDO hold an earlier SYNC's values at this row's time: a fit through them would
   // see a jump that the leg never made. Recordings without the column (DDS) have every row fresh.
   const std::vector<double>* age = t.has("measurement_age_cycles") ? &t.column("measurement_age_cycles") : nullptr;
+  // A cycle whose loop woke late sent its SYNC and set-points late (a DDS recording has 0 here).
+  const std::vector<double>* wakeup_us = t.has("wakeup_latency_us") ? &t.column("wakeup_latency_us") : nullptr;
   // The hip robot's measured hip centre, when the recording has it (recordings made before these
   // columns, or a bench whose robot reports none, use the scenario's hip path).
   const std::array<const std::vector<double>*, 2> hip_measured{t.has("hip_x_m") ? &t.column("hip_x_m") : nullptr,
@@ -156,16 +158,28 @@ ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& 
   // The fit takes its rows as one period apart: a recording that lost rows (a DDS recording with
   // telemetry loss) jumps by more than a period there, and a fit across the gap would read a motion
   // the leg never made.
-  const auto fit_window_usable = [&](std::size_t k, double period) {
+  enum class Window { usable, unusable, late };
+  std::size_t last_late_row = 0;
+  const auto fit_window = [&](std::size_t k, double period) {
+    bool late = false;
     for (std::size_t i = k - kFitRows; i <= k + kFitRows; ++i) {
-      if (phase[i] != "gait" || (age != nullptr && (*age)[i] != 0.0)) return false;
-      if (i > k - kFitRows && std::abs(time[i] - time[i - 1] - period) > 1e-3 * period) return false;
+      if (phase[i] != "gait") return Window::unusable;
+      if (i > k - kFitRows && std::abs(time[i] - time[i - 1] - period) > 1e-3 * period) return Window::unusable;
+      late = late || (age != nullptr && (*age)[i] != 0.0) ||
+             (wakeup_us != nullptr && (*wakeup_us)[i] * 1e-6 > kLateWakeupFraction * period);
     }
-    return true;
+    return late ? Window::late : Window::usable;
   };
   for (std::size_t k = kFitRows; k + kFitRows < n; ++k) {
     const double period = time[k] - time[k - 1];
-    if (!(period > 0.0) || !fit_window_usable(k, period)) continue;
+    if (!(period > 0.0)) continue;
+    const Window window = fit_window(k, period);
+    if (window == Window::late) {
+      if (result.timing_excluded_rows == 0 || last_late_row + 1 != k) result.timing_excluded_from_s.push_back(time[k]);
+      ++result.timing_excluded_rows;
+      last_late_row = k;
+    }
+    if (window != Window::usable) continue;
     plant::JointTrajectorySample motion;
     for (int j = 0; j < kJointCount; ++j) motion_at_mid_period(*c.angle[j], k, period, motion, j);
     plant::WarpSample warp;

@@ -44,9 +44,17 @@ struct ModelCheckResult {
   // the row and 3 on either side, reaches outside the gait phase, so the first and last 3 rows of it;
   // or holds a late TPDO, a gap, or a missing hip reading in a recording that has them).
   std::vector<plant::JointVector> predicted_Nm;
+  // Gait rows not predicted for the host's or the bus's timing: their fit window held a late TPDO or a
+  // cycle whose loop woke more than kLateWakeupFraction of a period late (its SYNC and RPDO went out
+  // late: a real drive interpolates on its own clock). Excluded on purpose, the timing checks judge them;
+  // the run time where each stretch of them starts, for the report.
+  std::size_t timing_excluded_rows = 0;
+  std::vector<double> timing_excluded_from_s;
 
   plant::JointVector rms_fraction() const;  // rms_residual / peak_reported (0 where the peak is 0)
 };
+
+inline constexpr double kLateWakeupFraction = 0.5;
 
 // model_check.csv in a run folder: run_time_s, then per joint the reported and the predicted drive
 // torque (N m; empty where no prediction was made), for the report's torque plot.

@@ -3,12 +3,14 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
 #include <Eigen/Core>
+#include <fmt/format.h>
 #include <dds/version.h>
 #include <nlohmann/json.hpp>
 
@@ -18,6 +20,17 @@
 namespace legbench::bench {
 
 namespace {
+
+// The model check's rows left out for timing, in one line: how many, and where (the first stretches).
+std::string timing_exclusion_text(const RunSummary& s) {
+  constexpr std::size_t kListed = 10;
+  std::string text = "model check: " + std::to_string(s.model_check_timing_excluded_rows) +
+                     " gait rows left out for timing (a late TPDO or a late cycle in their window), from";
+  const std::vector<double>& from = s.model_check_timing_excluded_from_s;
+  for (std::size_t i = 0; i < std::min(from.size(), kListed); ++i) text += (i == 0 ? " " : ", ") + fmt::format("{:.3f} s", from[i]);
+  if (from.size() > kListed) text += fmt::format(" and {} more", from.size() - kListed);
+  return text;
+}
 
 nlohmann::json latency_json(const LatencyFigures& f) {
   return {{"p50_us", f.p50_us}, {"p99_us", f.p99_us}, {"p999_us", f.p999_us}, {"max_us", f.max_us}};
@@ -147,6 +160,7 @@ std::string summary_text(const RunSummary& s) {
   for (const std::string& w : s.realtime_warnings) text += "  warning: " + plain_line(w) + "\n";
   for (const std::string& n : s.fault_notes) text += "  note: " + plain_line(n) + "\n";
   for (const std::string& f : s.features_off) text += "  feature off: " + plain_line(f) + "\n";
+  if (s.model_check_timing_excluded_rows > 0) text += "  " + timing_exclusion_text(s) + "\n";
   if (!s.notable_events.empty()) {
     text += "\nEvents\n";
     for (const std::string& e : s.notable_events) text += "  " + plain_line(e) + "\n";
@@ -204,6 +218,7 @@ std::string report_markdown(const RunSummary& s) {
   }
   for (const std::string& w : s.realtime_warnings) md += "\n> warning: " + markdown_escaped(w) + "\n";
   for (const std::string& n : s.fault_notes) md += "\n> note: " + markdown_escaped(n) + "\n";
+  if (s.model_check_timing_excluded_rows > 0) md += "\n> " + markdown_escaped(timing_exclusion_text(s)) + "\n";
   if (!s.features_off.empty()) {
     // What the drives lack of their profile (docs/drive-profiles.md) and what the run did instead.
     md += "\n## Drive features off\n\n";
@@ -284,6 +299,8 @@ void write_summary_json(const std::filesystem::path& dir, const RunSummary& s) {
       {"realtime_warnings", s.realtime_warnings},
       {"fault_notes", s.fault_notes},
       {"features_off", s.features_off},
+      {"model_check_timing_excluded", {{"rows", s.model_check_timing_excluded_rows},
+                                       {"from_s", s.model_check_timing_excluded_from_s}}},
       {"events", s.notable_events},
   };
   write_file_atomically(dir / "summary.json", json_text(report, 2) + "\n");

@@ -61,6 +61,9 @@ struct RunSummary {
   std::vector<std::string> fault_notes;     // --fault specs the run never reached (their time after its end)
   std::vector<std::string> notable_events;  // faults and warnings, in order
   std::vector<std::string> features_off;    // optional drive objects missing: what went off (drive_profile.h)
+  // Gait rows the model check left out for late TPDOs or late cycles, and where each stretch starts (s).
+  std::size_t model_check_timing_excluded_rows = 0;
+  std::vector<double> model_check_timing_excluded_from_s;
   config::BenchConfig bench_config;
   std::vector<RunFigure> figures;            // drawn into the folder (empty: no gnuplot)
   std::string figures_note;                  // why there are none, when there are none

@@ -77,6 +77,12 @@ TEST(HostStall, AStarvedEmbeddedBenchIsTheHostsTimingAndTheLegChecksHold) {
   // The stall's SYNCs at least once each (2 ms period); the host may add its own.
   EXPECT_GE((*late)["measured"].get<double>(), 50.0) << late->dump();
   EXPECT_FALSE((*late)["passed"].get<bool>());
+  // The model check left out the windows that hold them, and says where.
+  const nlohmann::json& excluded = run.summary["model_check_timing_excluded"];
+  EXPECT_GE(excluded["rows"].get<double>(), 50.0) << excluded.dump();
+  ASSERT_FALSE(excluded["from_s"].empty()) << excluded.dump();
+  const std::string report = test::read_file(test::only_folder(dir.dir() / "runs") / "report.md");
+  EXPECT_NE(report.find("gait rows left out for timing"), std::string::npos) << report;
 }
 
 TEST(HostStall, AHostThatStallsTheEmbeddedBenchTooLongStopsTheRunSayingSo) {

@@ -32,6 +32,7 @@ master::MasterConfig master_config(const config::BenchConfig& bench, const confi
   // without it, which would make the run depend on the host; a drive that is really silent is found
   // all the same, 10 s later.
   config.lockstep_guard = std::chrono::seconds(10);
+  config.frames_never_lost = drives_in_process;
   for (int j = 0; j < plant::kJointCount; ++j) {
     master::NodeConfig node;
     node.node = *canopen::NodeId::from(static_cast<unsigned>(bench.nodes[j]));

@@ -13,7 +13,8 @@ namespace legbench::bench {
 
 // lockstep: the drives' heartbeats are watched with a longer window (see the .cpp). drives_in_process:
 // the drives are emulated in the daemon's own process (and die with it): their RPDO1 watchdog is set to
-// what the host may stall them (supervisor.h, kHostStallLimit_s) instead of a real drive's.
+// what the host may stall them (supervisor.h, kHostStallLimit_s) instead of a real drive's, and their
+// in-process hub loses no frame (MasterConfig::frames_never_lost).
 master::MasterConfig master_config(const config::BenchConfig& bench, const config::ControlScenario& control,
                                    bool lockstep, bool drives_in_process = false);
 master::DriveConfig drive_config(const config::BenchConfig& bench, const config::ControlScenario& control, int joint);

@@ -765,19 +765,26 @@ void CanopenMaster::check_owed_tpdos() {
 
 void CanopenMaster::send_sync() {
   check_owed_tpdos();
-  send(sync_.next());
+  const bool on_bus = send(sync_.next());
   ++syncs_;
   ++stats_.syncs;
   clock_.on_sync(config_.sync_period);
   for (auto& node : nodes_) {
     if (!node->status.pdos_expected) continue;
+    if (!on_bus) {
+      // A SYNC the bus did not take (a full transmit queue): no drive answers it, so nothing is owed
+      // for it, and the drives' own SYNC count, which places TPDO2, is one short of ours: re-learned.
+      node->tpdo1_owed = node->tpdo2_owed = false;
+      node->tpdo2_phase.reset();
+      continue;
+    }
     if (!node->config.pdos.tpdo1.empty()) {
       // Steady: answered since the last SYNC, yet owing as many as then (one that catches up owes fewer).
       const bool steady = node->tpdo1_since_sync && node->tpdo1_unanswered_syncs > 0 &&
                           node->tpdo1_unanswered_syncs >= node->owed_at_last_sync;
       node->owed_at_last_sync = node->tpdo1_unanswered_syncs;
       node->steady_owed_syncs = steady ? node->steady_owed_syncs + 1 : 0;
-      if (node->steady_owed_syncs >= kLostAnswerSyncs) {
+      if (node->steady_owed_syncs >= kLostAnswerSyncs && !config_.frames_never_lost) {
         node->tpdo1_unanswered_syncs = 0;  // lost, not owed: the next answer is this SYNC's
         node->steady_owed_syncs = 0;
       }

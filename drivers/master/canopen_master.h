@@ -124,6 +124,11 @@ struct MasterConfig {
   std::size_t event_capacity = 512;
   std::chrono::nanoseconds lockstep_guard = kDefaultLockstepGuard;  // wall time
   std::size_t max_frames_per_service = 4096;  // a flooded bus cannot keep service() from returning
+  // The bus loses no frame (an in-process virtual hub, whose backlog outlasts any stall a run allows):
+  // a TPDO1 that has not come is late, never lost, so the answers owed are never written off as lost
+  // (a drive that stays a cycle behind would look like a lost answer: its readings would be taken as
+  // a cycle fresher than they are).
+  bool frames_never_lost = false;
 };
 
 // The bus-load check of a configuration, as the master runs it.

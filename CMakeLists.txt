@@ -38,6 +38,10 @@ add_subdirectory(drivers)
 add_subdirectory(idl)
 add_subdirectory(bench)
 
+# Installing (cmake --install) and the Debian package (./legbench package): docs/packaging.md.
+include(cmake/install.cmake)
+include(cmake/package.cmake)
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

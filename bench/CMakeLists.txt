@@ -3,7 +3,13 @@
 file(GLOB legbench_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/config/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/*.cpp)
-list(FILTER legbench_bench_sources EXCLUDE REGEX "/main\\.cpp$")
+list(FILTER legbench_bench_sources EXCLUDE REGEX "/main\\.cpp$|/config/data_paths\\.cpp$")
+
+# Where the data files are, from the executable's own location (bench/config/data_paths.h): a
+# library of its own because telemetry needs it too and sits below legbench_bench.
+add_library(legbench_data_paths STATIC config/data_paths.cpp)
+target_include_directories(legbench_data_paths PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(legbench_data_paths PRIVATE legbench_warnings)
 
 # The drive data file is compiled into the binary, so the CLI works from any directory.
 set(drive_data_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_drive_data.cpp)
@@ -26,11 +32,11 @@ target_link_libraries(legbench_bench PUBLIC legbench_plant legbench_can legbench
 target_link_libraries(legbench_bench PUBLIC legbench_emulator)
 # `legbench run`: the CANopen master and the hip robot's clock (drivers/master, drivers/hip).
 target_link_libraries(legbench_bench PUBLIC legbench_master legbench_hip)
-# `legbench dashboard`: Boost.Beast (header-only) serves the page in dashboard/web straight from the
-# source tree (plain static files, nothing to build).
+# `legbench dashboard`: Boost.Beast (header-only) serves the page in dashboard/web (plain static
+# files, nothing to build), found like every data file by legbench_data_paths.
 find_package(Boost 1.74 REQUIRED)
 target_link_libraries(legbench_bench PRIVATE Boost::headers)
-target_compile_definitions(legbench_bench PRIVATE LEGBENCH_DASHBOARD_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/dashboard/web")
+target_link_libraries(legbench_bench PUBLIC legbench_data_paths)
 target_compile_definitions(legbench_bench PUBLIC LEGBENCH_VERSION="${PROJECT_VERSION}"
                            PRIVATE LEGBENCH_SIMBODY_VERSION="${Simbody_VERSION}")
 

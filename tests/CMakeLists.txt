@@ -143,3 +143,12 @@ target_include_directories(independent_cia402_slave PRIVATE ${PROJECT_SOURCE_DIR
 target_link_libraries(independent_cia402_slave PRIVATE legbench_can legbench_warnings)
 add_dependencies(bench_tests independent_cia402_slave)
 target_compile_definitions(bench_tests PRIVATE LEGBENCH_INDEPENDENT_SLAVE="$<TARGET_FILE:independent_cia402_slave>")
+
+# The install and the Debian package (docs/packaging.md): a staged `cmake --install` run from
+# elsewhere, and the .deb built, unpacked, run and checked by lintian.
+legbench_test_folder(packaging_tests packaging legbench_web_test_support)
+target_compile_definitions(packaging_tests PRIVATE LEGBENCH_CMAKE="${CMAKE_COMMAND}" LEGBENCH_CPACK="${CMAKE_CPACK_COMMAND}"
+                           LEGBENCH_BUILD_DIR="${PROJECT_BINARY_DIR}" LEGBENCH_VERSION="${PROJECT_VERSION}")
+if(TARGET man)
+  add_dependencies(packaging_tests man)
+endif()

@@ -68,8 +68,13 @@ int run_dashboard(const DashboardCommandOptions& options) {
   server_options.request_timeout =
       std::chrono::milliseconds(static_cast<std::int64_t>(options.request_timeout_s * 1000.0));
   if (!fs::exists(server_options.web_dir / "index.html")) {
-    std::fprintf(stderr, "legbench dashboard: no page in %s (index.html); --web DIR points at bench/dashboard/web\n",
-                 server_options.web_dir.c_str());
+    if (server_options.web_dir.empty()) {
+      std::fprintf(stderr, "legbench dashboard: no page found (no ../share/legbench/web beside the binary and no "
+                           "source tree above it); --web DIR points at bench/dashboard/web\n");
+    } else {
+      std::fprintf(stderr, "legbench dashboard: no page in %s (index.html); --web DIR points at bench/dashboard/web\n",
+                   server_options.web_dir.c_str());
+    }
     return kExitBadInput;
   }
   if (!fs::exists(server_options.chart_js)) {
@@ -155,7 +160,7 @@ void register_dashboard_command(CLI::App& app, CommandContext& context) {
                       "Seconds a client has to send a request's head (and an idle connection stays open)")
       ->check(CLI::Range(0.1, 3600.0))
       ->capture_default_str();
-  command->add_option("--web", options->web, "The page's files (default: the source tree's bench/dashboard/web)")
+  command->add_option("--web", options->web, "The page's files (default: ../share/legbench/web beside the binary, or a build's source tree bench/dashboard/web)")
       ->type_name("DIR");
   command->add_option("--chart-js", options->chart_js, "Chart.js (default: Debian's libjs-chart.js)")->type_name("FILE");
   command->add_option("--port-file", options->port_file, "Write the port listened on into FILE once listening")

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "bench/config/data_paths.h"
 #include "bench/dashboard/confined_directory.h"
 #include "bench/dashboard/foxglove_protocol.h"
 #include "bench/dashboard/http_request_parser.h"
@@ -44,7 +45,7 @@ using namespace std::chrono_literals;
 
 namespace fs = std::filesystem;
 
-std::filesystem::path default_web_dir() { return LEGBENCH_DASHBOARD_WEB_DIR; }
+std::filesystem::path default_web_dir() { return config::data_path("web"); }
 std::filesystem::path default_chart_js() { return "/usr/share/javascript/chart.js/chart.min.js"; }
 
 namespace {

@@ -30,7 +30,8 @@
 
 namespace legbench::dashboard {
 
-// The page's files: LEGBENCH_DASHBOARD_WEB_DIR (the source tree's bench/dashboard/web, set by CMake).
+// The page's files: share/legbench/web of an installed tree, or the source tree's bench/dashboard/web
+// (bench/config/data_paths.h); empty when neither is found.
 std::filesystem::path default_web_dir();
 // /usr/share/javascript/chart.js/chart.min.js (Debian's libjs-chart.js).
 std::filesystem::path default_chart_js();

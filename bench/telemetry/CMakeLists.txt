@@ -8,8 +8,6 @@ target_include_directories(legbench_telemetry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legbench_telemetry PUBLIC Threads::Threads PRIVATE legbench_idl CycloneDDS::ddsc
                       legbench_warnings)
 
-# The loopback config: found next to the executable (a copy beside `legbench` in <build>/bin), or
-# in the source tree (for test executables elsewhere in the build). See cyclone_config.h.
-set(loopback_config ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml)
-configure_file(${loopback_config} ${PROJECT_BINARY_DIR}/bin/cyclonedds-loopback.xml COPYONLY)
-target_compile_definitions(legbench_telemetry PRIVATE LEGBENCH_TELEMETRY_SOURCE_CONFIG="${loopback_config}")
+# The loopback config (cyclonedds-loopback.xml) is found at run time from the executable's location
+# (bench/config/data_paths.h): share/legbench of an installed tree, or this folder of the source tree.
+target_link_libraries(legbench_telemetry PRIVATE legbench_data_paths)

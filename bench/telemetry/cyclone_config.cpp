@@ -2,36 +2,19 @@
 
 #include "bench/telemetry/cyclone_config.h"
 
+#include "bench/config/data_paths.h"
+
 #include <cstdlib>
 #include <mutex>
 #include <system_error>
 
 namespace legbench::telemetry {
-namespace {
-
-std::filesystem::path executable_directory() {
-  std::error_code error;
-  const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
-  return error ? std::filesystem::path() : executable.parent_path();
-}
-
-bool is_file(const std::filesystem::path& path) {
-  std::error_code error;
-  return !path.empty() && std::filesystem::is_regular_file(path, error);
-}
-
-}  // namespace
-
 std::filesystem::path find_loopback_config() {
-  const std::filesystem::path exe_dir = executable_directory();
-  if (!exe_dir.empty()) {
-    for (const std::filesystem::path& candidate :
-         {exe_dir / kLoopbackConfigFileName, exe_dir / ".." / "share" / "legbench" / kLoopbackConfigFileName}) {
-      if (is_file(candidate)) return std::filesystem::weakly_canonical(candidate);
-    }
-  }
-  const std::filesystem::path source(LEGBENCH_TELEMETRY_SOURCE_CONFIG);
-  return is_file(source) ? source : std::filesystem::path();
+  // An installed tree's share/legbench, or the source tree of a build (bench/config/data_paths.h).
+  const std::filesystem::path file = config::data_path(kLoopbackConfigFileName);
+  std::error_code error;
+  return !file.empty() && std::filesystem::is_regular_file(file, error) ? std::filesystem::weakly_canonical(file, error)
+                                                                        : std::filesystem::path();
 }
 
 CycloneConfig ensure_cyclone_config() {

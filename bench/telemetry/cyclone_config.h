@@ -5,10 +5,9 @@
 // cyclonedds-loopback.xml, which works on a machine whose loopback cannot multicast: interface `lo`,
 // no multicast, unicast discovery to 127.0.0.1 (see the file).
 //
-// The file is looked for, in this order:
-//   1. next to the running executable (the build copies it to <build>/bin/, beside `legbench`);
-//   2. <executable dir>/../share/legbench/ (an installed tree);
-//   3. the source tree it was built from (LEGBENCH_TELEMETRY_SOURCE_CONFIG, for test executables).
+// The file is share/legbench/cyclonedds-loopback.xml of an installed tree, or
+// bench/telemetry/cyclonedds-loopback.xml of the source tree a build runs from: found from the
+// executable's location by bench/config/data_paths.h, never through a compiled-in path.
 // DdsPublisher and DdsRecorder call ensure_cyclone_config() before they create their participant;
 // call it yourself first when your process makes participants of its own.
 

@@ -71,16 +71,10 @@ TEST_F(CycloneUriTest, AnEmptyUserSettingAlsoWins) {
 
 namespace {
 
-TEST(LoopbackConfigFile, TheBuildPutsACopyBesideTheLegbenchBinary) {
-  // LEGBENCH_CLI (tests/support) is the built `legbench`; find_loopback_config() looks beside it first.
-  const std::filesystem::path copy = std::filesystem::path(LEGBENCH_CLI).parent_path() / kLoopbackConfigFileName;
+TEST(LoopbackConfigFile, FromABuildItIsTheSourceTreesFile) {
+  // A test executable of a build finds the source tree above it (bench/config/data_paths.h).
   const std::filesystem::path source = std::filesystem::path(LEGBENCH_SOURCE_DIR) / "bench/telemetry" / kLoopbackConfigFileName;
-  ASSERT_TRUE(std::filesystem::is_regular_file(copy)) << copy;
-  std::ifstream a(copy), b(source);
-  std::stringstream ta, tb;
-  ta << a.rdbuf();
-  tb << b.rdbuf();
-  EXPECT_EQ(ta.str(), tb.str());
+  EXPECT_EQ(find_loopback_config(), std::filesystem::weakly_canonical(source));
 }
 
 }  // namespace

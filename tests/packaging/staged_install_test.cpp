@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -76,6 +77,9 @@ TEST_F(StagedInstall, RunsItsAcceptanceGaitFromAnyDirectory) {
 TEST_F(StagedInstall, ServesTheDashboardsPageFromItsShareFolder) {
   ASSERT_NE(root_, nullptr);
   const TestDirectory dir("staged_dashboard_");
+  // A mark only the staged page has: the page served must be this tree's, not the source tree's.
+  const fs::path page_file = prefix() / "share/legbench/web/index.html";
+  std::ofstream(page_file, std::ios::app) << "<!-- staged copy -->\n";
   BackgroundProcess dashboard(shell_quote((prefix() / "bin/legbench").string()) + " dashboard --port 0 --port-file " +
                                   shell_quote(dir.path("port")) + " --runs " + shell_quote(dir.path("runs")) + " --quiet",
                               dir.dir(), "dashboard", "/");
@@ -87,7 +91,8 @@ TEST_F(StagedInstall, ServesTheDashboardsPageFromItsShareFolder) {
   }
   const HttpReply page = http_get("127.0.0.1", static_cast<std::uint16_t>(std::stoi(port)), "/");
   EXPECT_EQ(page.status, 200);
-  EXPECT_EQ(page.body, read_file(prefix() / "share/legbench/web/index.html"));
+  EXPECT_EQ(page.body, read_file(page_file));
+  EXPECT_NE(page.body.find("<!-- staged copy -->"), std::string::npos);
   dashboard.terminate();
   EXPECT_TRUE(dashboard.wait_for_exit(10s).has_value());
 }

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   register_check_command(app, context);
   register_dashboard_command(app, context);
   register_report_command(app, context);
+  register_sweep_command(app, context);
 
   try {
     app.parse(argc, argv);

@@ -157,4 +157,15 @@ ChildExit ChildProcess::wait(StopSignals& signals, std::chrono::milliseconds tic
   }
 }
 
+std::optional<ChildExit> ChildProcess::try_wait() {
+  if (!running_) return std::nullopt;
+  int status = 0;
+  const pid_t ended = ::waitpid(pid_, &status, WNOHANG);
+  if (ended == 0 || (ended < 0 && errno == EINTR)) return std::nullopt;
+  running_ = false;
+  ChildExit result = ended == pid_ ? exit_of(status) : ChildExit{};
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  return result;
+}
+
 }  // namespace legbench::commands

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,10 @@ class ChildProcess {
   // Waits until the child ends, calling on_tick(seconds since the start) about every `tick`. A
   // SIGINT or SIGTERM for this process is sent on to the child as SIGTERM, and noted.
   ChildExit wait(StopSignals& signals, std::chrono::milliseconds tick, const std::function<void(double)>& on_tick);
+
+  // The child's exit if it has ended (reaped), without waiting: for a command that watches several
+  // children from one loop (`legbench sweep`), where wait() would block on one of them.
+  std::optional<ChildExit> try_wait();
 
   // The child's process id (for /proc/<pid>/..., e.g. a test reading its CPU time).
   pid_t pid() const { return pid_; }

@@ -34,5 +34,7 @@ void register_check_command(CLI::App& app, CommandContext& context);
 void register_dashboard_command(CLI::App& app, CommandContext& context);
 // `legbench report` (report_command.cpp): a run folder's self-contained HTML report.
 void register_report_command(CLI::App& app, CommandContext& context);
+// `legbench sweep` (sweep_command.cpp): a scenario's lockstep runs over combinations of its values, as one table.
+void register_sweep_command(CLI::App& app, CommandContext& context);
 
 }  // namespace legbench::commands

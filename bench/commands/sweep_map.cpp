@@ -64,6 +64,7 @@ std::string draw_sweep_map(const fs::path& dir, const std::string& check, const 
   std::ofstream(dir / data_name) << data;
 
   std::string script = bench::gnuplot_png_terminal(900, 650, 10) + "\n";
+  script += "set termoption noenhanced\n";  // key names hold '_', which enhanced text makes subscripts
   script += "set output " + bench::gnuplot_quote(png_name) + "\n";
   script += "set datafile missing 'NaN'\n";
   script += "set xlabel " + bench::gnuplot_quote(keys[0]) + "\n";

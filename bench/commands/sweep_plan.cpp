@@ -69,6 +69,15 @@ YAML::Node parse_value(const SweepKey& key, const std::string& text) {
   }
 }
 
+// parts[from..] as maps, one inside the other, `value` in the innermost. Built by returning, never by
+// assigning a Node to another (which would rebind the first).
+YAML::Node nested(const std::vector<std::string>& parts, std::size_t from, const YAML::Node& value) {
+  if (from == parts.size()) return value;
+  YAML::Node map(YAML::NodeType::Map);
+  map[parts[from]] = nested(parts, from + 1, value);
+  return map;
+}
+
 // Sets `value` at key.path in `root` (a file's document), after checking that the key is there (or, with
 // allow_new, that its parent map is) and that the value is of the old one's kind.
 void set_at(YAML::Node root, const std::string& file, const SweepKey& key, const std::string& text, bool allow_new) {
@@ -79,7 +88,6 @@ void set_at(YAML::Node root, const std::string& file, const SweepKey& key, const
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const YAML::Node& parent = chain.back();
     const std::string& part = parts[i];
-    const bool last = i + 1 == parts.size();
     if (part.empty()) throw config::ConfigError("--vary " + key.key + ": an empty part in the key path");
     if (parent.IsSequence()) {
       std::size_t index = 0;
@@ -96,8 +104,11 @@ void set_at(YAML::Node root, const std::string& file, const SweepKey& key, const
     }
     const YAML::Node child = static_cast<const YAML::Node&>(parent)[part];
     if (!child) {
-      if (last && allow_new) {
-        chain.back()[part] = value;  // the loader checks the name against its schema
+      if (allow_new) {
+        // The rest of the path as new maps, the value at its end: the loader checks the names
+        // against its schema.
+        YAML::Node target = chain.back();
+        target[part] = nested(parts, i + 1, value);
         return;
       }
       config::fail_at(file, parent, key.key, "no such key: '" + part + "' (known here: " + known_keys_of(parent) + ")");
@@ -118,8 +129,9 @@ void set_at(YAML::Node root, const std::string& file, const SweepKey& key, const
   }
 }
 
-// Shortest text that reads back as the same double.
-std::string number_text(double value) { return fmt::format("{}", value); }
+// 12 significant digits: a scaled time or speed reads as written (1.19 m/s, not 1.1895000000000002),
+// far finer than the loader's 1 ms between via-points.
+std::string number_text(double value) { return fmt::format("{:.12g}", value); }
 
 // Each [t, value] point of a path (a list of points, or {mode, points}) at t x factor.
 void scale_path_times(const YAML::Node& path, double factor) {
@@ -243,35 +255,30 @@ SweepSources read_sweep_sources(const std::string& scenario_file, const std::str
                                 const std::vector<SweepKey>& keys) {
   SweepSources sources;
   sources.scenario_file = scenario_file;
-  sources.scenario = config::load_yaml_file(scenario_file, scenario_file);
+  sources.scenario_text = config::read_config_file(scenario_file, scenario_file);
+  sources.scenario = config::parse_yaml(sources.scenario_text, scenario_file);
   if (!sources.scenario.IsMap()) config::fail_at(scenario_file, sources.scenario, "", "a scenario is a map");
-  // A scenario named by its file's stem keeps that name in the combination's scenario.yaml.
-  if (!static_cast<const YAML::Node&>(sources.scenario)["name"]) {
-    const std::string stem = fs::path(scenario_file).stem().string();
-    if (!config::plain_name_problem(stem)) sources.scenario["name"] = stem;
-  }
   sources.bench_file = bench_file;
-  sources.bench = bench_file.empty() ? YAML::Node(YAML::NodeType::Map) : config::load_yaml_file(bench_file, bench_file);
-  if (!sources.bench.IsMap()) config::fail_at(bench_file, sources.bench, "", "a bench file is a map");
+  sources.bench_text = bench_file.empty() ? "{}" : config::read_config_file(bench_file, bench_file);
+  const YAML::Node bench = config::parse_yaml(sources.bench_text, bench_file.empty() ? "(defaults)" : bench_file);
+  if (!bench.IsMap()) config::fail_at(bench_file, bench, "", "a bench file is a map");
   sources.bench_needed = !bench_file.empty();
   for (const SweepKey& key : keys) {
     sources.drives_needed = sources.drives_needed || key.target == SweepTarget::drives;
     sources.bench_needed = sources.bench_needed || key.target == SweepTarget::bench || key.target == SweepTarget::drives;
   }
   // The bench file's drive data path is relative to the bench file, which moves to the combination.
-  const YAML::Node drives_entry = static_cast<const YAML::Node&>(sources.bench)["drives"];
+  const YAML::Node drives_entry = bench["drives"];
   if (drives_entry && drives_entry.IsScalar()) {
     const fs::path given = drives_entry.Scalar();
-    const fs::path path = given.is_absolute() ? given : fs::absolute(fs::path(bench_file).parent_path() / given);
-    sources.bench["drives"] = path.string();
-    sources.drives_file = path.string();
+    sources.drives_file = (given.is_absolute() ? given : fs::absolute(fs::path(bench_file).parent_path() / given)).string();
   }
   if (sources.drives_needed) {
     if (sources.drives_file.empty()) {
       sources.drives_file = config::kEmbeddedDriveDataName;
-      sources.drives = config::parse_yaml(config::kEmbeddedDriveData, sources.drives_file);
+      sources.drives_text = config::kEmbeddedDriveData;
     } else {
-      sources.drives = config::load_yaml_file(sources.drives_file, sources.drives_file);
+      sources.drives_text = config::read_config_file(sources.drives_file, sources.drives_file);
     }
   }
   return sources;
@@ -279,10 +286,18 @@ SweepSources read_sweep_sources(const std::string& scenario_file, const std::str
 
 CombinationFiles edit_combination(const SweepSources& sources, const std::vector<SweepKey>& keys,
                                   const std::vector<std::string>& values) {
-  YAML::Node scenario = YAML::Clone(sources.scenario);
-  YAML::Node bench = YAML::Clone(sources.bench);
-  YAML::Node drives = sources.drives_needed ? YAML::Clone(sources.drives) : YAML::Node();
+  // Parsed again for each combination, not cloned: a clone has no marks, and the errors are to say
+  // where in the file a key should be.
+  YAML::Node scenario = config::parse_yaml(sources.scenario_text, sources.scenario_file);
   const std::string bench_name = sources.bench_file.empty() ? "the bench file (defaults)" : sources.bench_file;
+  YAML::Node bench = config::parse_yaml(sources.bench_text, bench_name);
+  YAML::Node drives = sources.drives_needed ? config::parse_yaml(sources.drives_text, sources.drives_file) : YAML::Node();
+  // A scenario named by its file's stem keeps that name in the combination's scenario.yaml.
+  if (!static_cast<const YAML::Node&>(scenario)["name"]) {
+    const std::string stem = fs::path(sources.scenario_file).stem().string();
+    if (!config::plain_name_problem(stem)) scenario["name"] = stem;
+  }
+  if (!sources.drives_file.empty() && !sources.drives_needed) bench["drives"] = sources.drives_file;
   // The stride first: a key varied beside it (the belt speed, say) is then the value it is given.
   for (std::size_t i = 0; i < keys.size(); ++i) {
     if (keys[i].target == SweepTarget::stride) scale_stride(scenario, sources.scenario_file, keys[i], values[i]);

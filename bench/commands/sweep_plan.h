@@ -46,11 +46,12 @@ std::string combination_folder(const std::vector<SweepKey>& keys, const std::vec
 // The files a sweep edits, as read once.
 struct SweepSources {
   std::string scenario_file;   // as given
-  YAML::Node scenario;
+  std::string scenario_text;
+  YAML::Node scenario;         // as parsed (for its name)
   std::string bench_file;      // empty: no --config
-  YAML::Node bench;            // a map (empty without --config)
-  std::string drives_file;     // what the drive data was read from
-  YAML::Node drives;           // only when a drives.* key is varied
+  std::string bench_text;      // "{}" without --config
+  std::string drives_file;     // the drive data's file (absolute), or the built-in's name
+  std::string drives_text;     // only when a drive data key is varied
   bool bench_needed = false;   // a bench file goes to the combinations (--config, or bench or drive keys)
   bool drives_needed = false;  // a drive data key is varied
 };

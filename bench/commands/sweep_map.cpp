@@ -32,11 +32,23 @@ std::string tics(const std::vector<std::string>& values) {
 
 }  // namespace
 
-std::string draw_sweep_map(const fs::path& dir, const std::string& check, const std::vector<std::string>& keys,
-                           const std::vector<std::vector<std::string>>& key_values, const std::vector<SweepRow>& rows) {
-  if (keys.empty() || keys.size() > 2) {
-    throw std::runtime_error(fmt::format("no map of {}: a map is drawn over one or two keys, the sweep has {}", check,
-                                         keys.size()));
+std::string draw_sweep_map(const fs::path& dir, const std::string& check, const std::vector<std::string>& all_keys,
+                           const std::vector<std::vector<std::string>>& all_values, const std::vector<SweepRow>& rows) {
+  // The axes are the keys that take more than one value (a key given one value is a setting, not an
+  // axis; gnuplot draws no image one cell wide).
+  std::vector<std::size_t> axes;
+  for (std::size_t k = 0; k < all_keys.size(); ++k) {
+    if (all_values[k].size() > 1) axes.push_back(k);
+  }
+  if (axes.empty() || axes.size() > 2) {
+    throw std::runtime_error(fmt::format("no map of {}: a map is drawn over one or two keys of more than one value, "
+                                         "the sweep has {}", check, axes.size()));
+  }
+  std::vector<std::string> keys;
+  std::vector<std::vector<std::string>> key_values;
+  for (const std::size_t k : axes) {
+    keys.push_back(all_keys[k]);
+    key_values.push_back(all_values[k]);
   }
   const std::vector<std::string> names = sweep_check_names(rows);
   if (std::find(names.begin(), names.end(), check) == names.end()) {
@@ -57,8 +69,8 @@ std::string draw_sweep_map(const fs::path& dir, const std::string& check, const 
     for (const SweepCheck& c : row.checks) {
       if (c.name == check && c.measured) measured = *c.measured;
     }
-    const std::size_t x = index_of(key_values[0], row.values[0]);
-    const std::size_t y = keys.size() == 2 ? index_of(key_values[1], row.values[1]) : 0;
+    const std::size_t x = index_of(key_values[0], row.values[axes[0]]);
+    const std::size_t y = keys.size() == 2 ? index_of(key_values[1], row.values[axes[1]]) : 0;
     data += fmt::format("{} {} {}\n", x, y, std::isnan(measured) ? std::string("NaN") : fmt::format("{}", measured));
   }
   std::ofstream(dir / data_name) << data;

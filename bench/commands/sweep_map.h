@@ -1,7 +1,7 @@
 #pragma once
 // `legbench sweep`'s figure: one check's measured value over the swept keys, drawn by gnuplot. Two keys
 // make a heat map (the first key across, the second up, each cell labelled with its figure); one key a
-// line over its values. The keys' values are placed at their index, labelled with the value as given:
+// line over its values; a key given one value is no axis. The keys' values are placed at their index, labelled with the value as given:
 // the values need not be numbers, nor evenly spaced.
 
 #include <filesystem>

@@ -1,7 +1,7 @@
 // `legbench sweep`, as the built binary: a 2 x 2 sweep (folders, sweep.csv's columns and rows, sweep.md,
 // the exit code the verdicts call for, --collect writing the same sweep.csv again), the scenario's own
 // stride giving the plain lockstep run's figures digit for digit, bad input (a key the scenario does not
-// have, a value of another kind) as exit 2 with nothing run, and --plan's command lines run by hand
+// have, a value of another kind) as exit 2 with nothing run, a run's safe stop as exit 3, and --plan's command lines run by hand
 // and collected. Every run is one gait cycle, so that the whole file takes seconds.
 
 #include <filesystem>
@@ -166,6 +166,25 @@ TEST(SweepCommand, OwnStrideGivesThePlainLockstepRunsFigures) {
     EXPECT_EQ(swept[i].at("measured").dump(), alone[i].at("measured").dump()) << alone[i].at("name");
   }
   EXPECT_EQ(summary_under(out / "stride_s=1.3").at("cycles"), summary_under(plain).at("cycles"));
+}
+
+// A bench key (the defaults have no file: the key is added) whose value stops the leg: the run's safe
+// stop is the sweep's exit 3, and the row says STOPPED with the run's exit code.
+TEST(SweepCommand, SafeStopOfARunIsExit3) {
+  TestDirectory dir("sweep_");
+  const fs::path out = dir.dir() / "sweep";
+  const CliRun run = run_legbench(std::string("sweep ") + kScenario +
+                                      " --vary bench.limits.following_error_stop_deg=0.01 --cycles 1 --quiet --out " +
+                                      shell_quote(out.string()),
+                                  dir.dir());
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  const auto rows = csv_rows(read_file(out / "sweep.csv"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0][0], "bench.limits.following_error_stop_deg");
+  EXPECT_EQ(rows[1][1], "STOPPED");
+  EXPECT_EQ(rows[1][2], "3");
+  EXPECT_NE(read_file(out / "bench.limits.following_error_stop_deg=0.01" / "bench.yaml").find("following_error_stop_deg: 0.01"),
+            std::string::npos);
 }
 
 TEST(SweepCommand, UnknownKeyIsExit2NamingItAndNothingRuns) {

@@ -167,6 +167,47 @@ TEST(CanopenMaster, SilentDriveCannotHangALockstepRun) {
   ASSERT_TRUE(bench.cycle_until([&] { return bench.log().has(EventKind::heartbeat_resumed, 2); }, 60));
 }
 
+// The master's connection with a transmit queue that is full for SYNCs while `refuse_sync` is set.
+class SyncRefusingBus final : public can::Bus {
+ public:
+  explicit SyncRefusingBus(can::Bus& bus) : bus_(bus) {}
+  bool refuse_sync = false;
+  std::string_view name() const override { return bus_.name(); }
+  bool supports_fd() const override { return bus_.supports_fd(); }
+  can::SendResult send(const can::CanFrame& frame) override {
+    if (refuse_sync && frame.id() == canopen::kCobIdSync) return {can::SendStatus::would_block, 0};
+    return bus_.send(frame);
+  }
+  can::ReceiveResult receive(can::CanFrame& frame, std::chrono::nanoseconds timeout) override { return bus_.receive(frame, timeout); }
+  int poll_fd() const override { return bus_.poll_fd(); }
+  void set_filters(std::span<const can::CanFilter> filters) override { bus_.set_filters(filters); }
+  can::ErrorState error_state() const override { return bus_.error_state(); }
+
+ private:
+  can::Bus& bus_;
+};
+
+TEST(CanopenMaster, ASyncTheBusDidNotTakeIsOwedNoAnswerAndLeavesNoReadingAged) {
+  SyncRefusingBus* refusing = nullptr;
+  MasterBench bench(test_config({1}), {.nodes = {1}}, true, [&](can::Bus& bus) {
+    auto wrapper = std::make_unique<SyncRefusingBus>(bus);
+    refusing = wrapper.get();
+    return wrapper;
+  });
+  bench.bring_up();
+  ASSERT_TRUE(bench.cycle_until([&] { return bench.master().status(kNode1).tpdo1_received >= 3; }, 10));
+  // Three SYNCs the transmit queue refuses: no drive hears them.
+  refusing->refuse_sync = true;
+  for (int i = 0; i < 3; ++i) bench.master().cycle();
+  refusing->refuse_sync = false;
+  EXPECT_GE(bench.master().stats().send_failures, 3u);
+  // From the next SYNC on, each answer is that SYNC's: the reading is fresh, not three SYNCs old.
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(bench.master().lockstep_cycle()) << bench.log().dump();
+  const NodeStatus& status = bench.master().status(kNode1);
+  EXPECT_EQ(status.sync_of_last_tpdo1, bench.master().syncs_sent());
+  EXPECT_FALSE(bench.log().has(EventKind::duplicate_node, 1));
+}
+
 TEST(CanopenMaster, RealTimeCycleReportsAMissingTpdoBeforeTheNextSync) {
   MasterBench bench(test_config({1}), {.nodes = {1}});
   bench.bring_up();

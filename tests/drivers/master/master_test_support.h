@@ -80,11 +80,16 @@ class EventLog {
 
 class MasterBench {
  public:
-  explicit MasterBench(MasterConfig config = test_config(), TestSlaveOptions slaves = {}, bool with_slaves = true)
+  // `master_bus`: what the master sends through, given its connection to the hub (a test's wrapper that
+  // refuses some frames, as a full transmit queue does); none: the connection itself.
+  using BusWrapper = std::function<std::unique_ptr<can::Bus>(can::Bus&)>;
+  explicit MasterBench(MasterConfig config = test_config(), TestSlaveOptions slaves = {}, bool with_slaves = true,
+                       const BusWrapper& master_bus = {})
       : hub_(unpaced_hub("hub")) {
     hub_.start();
     bus_ = std::make_unique<can::VirtualBus>(hub_.socket_path());
-    master_ = std::make_unique<CanopenMaster>(*bus_, clock_, std::move(config));
+    if (master_bus) wrapped_bus_ = master_bus(*bus_);
+    master_ = std::make_unique<CanopenMaster>(wrapped_bus_ ? *wrapped_bus_ : *bus_, clock_, std::move(config));
     if (with_slaves) slaves_ = std::make_unique<TestSlaves>(hub_.socket_path(), std::move(slaves));
     wait_for_clients(with_slaves ? 2 : 1);
   }
@@ -151,6 +156,7 @@ class MasterBench {
  private:
   can::VirtualHub hub_;
   std::unique_ptr<can::VirtualBus> bus_;
+  std::unique_ptr<can::Bus> wrapped_bus_;
   LockstepBusClock clock_;
   std::unique_ptr<CanopenMaster> master_;
   std::unique_ptr<TestSlaves> slaves_;

@@ -692,7 +692,7 @@ void BenchLoop::record_cycle(const loop::CycleTiming& timing, double compute_us)
     }
     // Only this row's own reading: in real time a late sample leaves the previous one in place, which a
     // fit through the rows would read as the hip stopping (the model check skips windows with a gap).
-    if (latest_contact_.hip_measured && latest_contact_.run_time_ns == std::llround(row.run_time_s * 1e9)) {
+    if (latest_contact_.hip_measured && latest_contact_.run_time_ns == plant_time_ns(std::llround(row.run_time_s * 1e9))) {
       row.hip_position_m = latest_contact_.hip_position_m;
     }
   }
@@ -700,6 +700,12 @@ void BenchLoop::record_cycle(const loop::CycleTiming& timing, double compute_us)
   row.compute_us = compute_us;
   row.measurement_age_cycles = measurement_age_;
   parts_.recorder.record(row);
+}
+
+// The emulated plant steps once per SYNC that reached it: a SYNC the bus refused leaves its time that
+// many periods behind the run's (CanopenMaster::syncs_refused), and its samples are matched by it.
+std::int64_t BenchLoop::plant_time_ns(std::int64_t run_time_ns) const {
+  return run_time_ns - static_cast<std::int64_t>(parts_.master.syncs_refused()) * std::llround(period_s_ * 1e9);
 }
 
 void BenchLoop::push_telemetry(std::int64_t run_time_ns) {
@@ -713,7 +719,7 @@ void BenchLoop::push_telemetry(std::int64_t run_time_ns) {
         if (!parts_.contact->try_pop(pending_contact_)) break;
         have_pending_contact_ = true;
       }
-      if (pending_contact_.run_time_ns > run_time_ns) break;
+      if (pending_contact_.run_time_ns > plant_time_ns(run_time_ns)) break;
       latest_contact_ = pending_contact_;
       have_contact_ = true;
       have_pending_contact_ = false;

@@ -168,6 +168,7 @@ class BenchLoop {
   void send_bring_up(const hip::BringUpSetPoint& set_point);
   void record_cycle(const loop::CycleTiming& timing, double compute_us);
   void push_telemetry(std::int64_t run_time_ns);
+  std::int64_t plant_time_ns(std::int64_t run_time_ns) const;
   void post_event(telemetry::Severity severity, const char* source, std::uint32_t code, std::string_view text) noexcept;
   plant::JointVector measured() const;
   bool all_drives(bool (master::Cia402Drive::*predicate)() const) const;

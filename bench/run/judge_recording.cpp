@@ -25,8 +25,10 @@ ModelCheckResult judge_recording(RunStatistics& statistics, const SamplesTable& 
   // plate records none (contact_known 0 everywhere), and its model check is not made, not failed.
   const std::vector<double>& known = samples.column("contact_known");
   const bool comparable = !ground_contact || std::any_of(known.begin(), known.end(), [](double k) { return k != 0.0; });
-  if (gait_rows > 0 && comparable) {
-    statistics.model_check_coverage = static_cast<double>(check.samples) / static_cast<double>(gait_rows);
+  // Rows the host's timing kept from being compared are not the leg's: not in the coverage's rows.
+  const std::size_t judged_rows = gait_rows - std::min(gait_rows, check.timing_excluded_rows);
+  if (judged_rows > 0 && comparable) {
+    statistics.model_check_coverage = static_cast<double>(check.samples) / static_cast<double>(judged_rows);
   }
   statistics.model_check_timing_excluded_rows = check.timing_excluded_rows;
   statistics.model_check_timing_excluded_from_s = check.timing_excluded_from_s;

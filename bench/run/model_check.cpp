@@ -159,7 +159,7 @@ ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& 
   // telemetry loss) jumps by more than a period there, and a fit across the gap would read a motion
   // the leg never made.
   enum class Window { usable, unusable, late };
-  std::size_t last_late_row = 0;
+  std::vector<bool> late_prediction(n, false);  // not predicted for timing alone
   const auto fit_window = [&](std::size_t k, double period) {
     bool late = false;
     for (std::size_t i = k - kFitRows; i <= k + kFitRows; ++i) {
@@ -174,11 +174,7 @@ ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& 
     const double period = time[k] - time[k - 1];
     if (!(period > 0.0)) continue;
     const Window window = fit_window(k, period);
-    if (window == Window::late) {
-      if (result.timing_excluded_rows == 0 || last_late_row + 1 != k) result.timing_excluded_from_s.push_back(time[k]);
-      ++result.timing_excluded_rows;
-      last_late_row = k;
-    }
+    if (window == Window::late) late_prediction[k] = true;
     if (window != Window::usable) continue;
     plant::JointTrajectorySample motion;
     for (int j = 0; j < kJointCount; ++j) motion_at_mid_period(*c.angle[j], k, period, motion, j);
@@ -226,10 +222,18 @@ ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& 
   };
   for (std::size_t k = kSmoothingRows; k + kSmoothingRows < n; ++k) {
     bool comparable = true;
+    bool late = false;  // comparable but for rows not predicted for timing
     for (std::size_t i = k - kSmoothingRows; i <= k + kSmoothingRows && comparable; ++i) {
-      comparable = !std::isnan(result.predicted_Nm[i][0]) && (!ground_contact || in_swing(i));
+      late = late || late_prediction[i];
+      comparable = (late_prediction[i] || !std::isnan(result.predicted_Nm[i][0])) && (!ground_contact || in_swing(i));
     }
-    if (!comparable) continue;
+    if (comparable && late) {
+      const bool starts = result.timing_excluded_rows == 0 || result.timing_excluded_until_row_ + 1 != k;
+      if (starts) result.timing_excluded_from_s.push_back(time[k]);
+      ++result.timing_excluded_rows;
+      result.timing_excluded_until_row_ = k;
+    }
+    if (!comparable || late) continue;
     for (int j = 0; j < kJointCount; ++j) {
       const double reported = smoothed(k, [&](std::size_t i) { return (*c.torque[j])[i]; });
       const double predicted = smoothed(k, [&](std::size_t i) { return result.predicted_Nm[i][j]; });

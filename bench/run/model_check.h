@@ -44,12 +44,14 @@ struct ModelCheckResult {
   // the row and 3 on either side, reaches outside the gait phase, so the first and last 3 rows of it;
   // or holds a late TPDO, a gap, or a missing hip reading in a recording that has them).
   std::vector<plant::JointVector> predicted_Nm;
-  // Gait rows not predicted for the host's or the bus's timing: their fit window held a late TPDO or a
-  // cycle whose loop woke more than kLateWakeupFraction of a period late (its SYNC and RPDO went out
-  // late: a real drive interpolates on its own clock). Excluded on purpose, the timing checks judge them;
-  // the run time where each stretch of them starts, for the report.
+  // Rows that would have been compared but for the host's or the bus's timing: a row of their windows
+  // was not predicted because its fit window held a late TPDO or a cycle whose loop woke more than
+  // kLateWakeupFraction of a period late (its SYNC and RPDO went out late: a real drive interpolates on
+  // its own clock). Excluded on purpose — the timing checks judge them, and the coverage leaves them
+  // out of its rows; the run time where each stretch of them starts, for the report.
   std::size_t timing_excluded_rows = 0;
   std::vector<double> timing_excluded_from_s;
+  std::size_t timing_excluded_until_row_ = 0;  // the last of them (while the check runs)
 
   plant::JointVector rms_fraction() const;  // rms_residual / peak_reported (0 where the peak is 0)
 };

@@ -766,6 +766,7 @@ void CanopenMaster::check_owed_tpdos() {
 void CanopenMaster::send_sync() {
   check_owed_tpdos();
   const bool on_bus = send(sync_.next());
+  if (!on_bus) ++syncs_refused_;
   ++syncs_;
   ++stats_.syncs;
   clock_.on_sync(config_.sync_period);

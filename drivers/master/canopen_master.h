@@ -268,6 +268,9 @@ class CanopenMaster {
   const MasterStats& stats() const { return stats_; }
   can::ErrorState bus_error_state() const { return bus_state_; }
   std::uint64_t syncs_sent() const { return syncs_; }
+  // SYNCs the bus did not take (a full transmit queue): the drives, and the plant an emulator steps
+  // once per SYNC, are that many periods behind syncs_sent() for good.
+  std::uint64_t syncs_refused() const { return syncs_refused_; }
   BusClock& clock() { return clock_; }
   can::Bus& bus() { return bus_; }
 
@@ -315,6 +318,7 @@ class CanopenMaster {
   MasterStats stats_;
   can::ErrorState bus_state_ = can::ErrorState::error_active;
   std::uint64_t syncs_ = 0;
+  std::uint64_t syncs_refused_ = 0;
   // The span of time the frames of the current service() arrived in (check_duplicate_heartbeat).
   std::chrono::nanoseconds service_window_start_{0};
   std::optional<std::chrono::nanoseconds> last_service_start_{};

@@ -33,6 +33,9 @@ master::MasterConfig master_config(const config::BenchConfig& bench, const confi
   // all the same, 10 s later.
   config.lockstep_guard = std::chrono::seconds(10);
   config.frames_never_lost = drives_in_process;
+  if (drives_in_process) {
+    config.transmit_wait = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(kHostStallLimit_s));
+  }
   for (int j = 0; j < plant::kJointCount; ++j) {
     master::NodeConfig node;
     node.node = *canopen::NodeId::from(static_cast<unsigned>(bench.nodes[j]));

@@ -262,7 +262,19 @@ void CanopenMaster::report(EventKind kind, std::uint8_t node, std::uint32_t code
 }
 
 bool CanopenMaster::send(const CanFrame& frame) {
-  const can::SendResult result = bus_.send(frame);
+  can::SendResult result = bus_.send(frame);
+  if (result.status == can::SendStatus::would_block && config_.transmit_wait > 0ns) {
+    const auto deadline = std::chrono::steady_clock::now() + config_.transmit_wait;
+    while (result.status == can::SendStatus::would_block) {
+      const auto left = deadline - std::chrono::steady_clock::now();
+      if (left <= 0ns) break;
+      const auto left_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+      const timespec timeout{static_cast<time_t>(left_ns / 1'000'000'000), static_cast<long>(left_ns % 1'000'000'000)};
+      pollfd fd{bus_.poll_fd(), POLLOUT, 0};
+      ::ppoll(&fd, 1, &timeout, nullptr);
+      result = bus_.send(frame);
+    }
+  }
   if (result.ok()) {
     ++stats_.frames_sent;
     return true;

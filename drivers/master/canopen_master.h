@@ -129,6 +129,11 @@ struct MasterConfig {
   // (a drive that stays a cycle behind would look like a lost answer: its readings would be taken as
   // a cycle fresher than they are).
   bool frames_never_lost = false;
+  // How long a frame waits for room in a full transmit queue (0: not at all, the frame is not sent).
+  // An in-process hub that the host has not run yet takes it late: a late SYNC and its RPDOs stretch a
+  // period (the loop counts an overrun), where dropped ones would leave the drives interpolating a
+  // jump of several periods and their plant behind the run for good.
+  std::chrono::nanoseconds transmit_wait{0};
 };
 
 // The bus-load check of a configuration, as the master runs it.

@@ -172,10 +172,14 @@ class SyncRefusingBus final : public can::Bus {
  public:
   explicit SyncRefusingBus(can::Bus& bus) : bus_(bus) {}
   bool refuse_sync = false;
+  int refuse_next_syncs = 0;  // this many send attempts of a SYNC refused, then taken
   std::string_view name() const override { return bus_.name(); }
   bool supports_fd() const override { return bus_.supports_fd(); }
   can::SendResult send(const can::CanFrame& frame) override {
-    if (refuse_sync && frame.id() == canopen::kCobIdSync) return {can::SendStatus::would_block, 0};
+    if (frame.id() == canopen::kCobIdSync && (refuse_sync || refuse_next_syncs > 0)) {
+      if (refuse_next_syncs > 0) --refuse_next_syncs;
+      return {can::SendStatus::would_block, 0};
+    }
     return bus_.send(frame);
   }
   can::ReceiveResult receive(can::CanFrame& frame, std::chrono::nanoseconds timeout) override { return bus_.receive(frame, timeout); }
@@ -206,6 +210,26 @@ TEST(CanopenMaster, ASyncTheBusDidNotTakeIsOwedNoAnswerAndLeavesNoReadingAged) {
   const NodeStatus& status = bench.master().status(kNode1);
   EXPECT_EQ(status.sync_of_last_tpdo1, bench.master().syncs_sent());
   EXPECT_FALSE(bench.log().has(EventKind::duplicate_node, 1));
+}
+
+TEST(CanopenMaster, WithATransmitWaitASyncTheQueueRefusesForAMomentGoesOutLate) {
+  SyncRefusingBus* refusing = nullptr;
+  MasterConfig config = test_config({1});
+  config.transmit_wait = 5s;  // bounds a failing test only
+  MasterBench bench(config, {.nodes = {1}}, true, [&](can::Bus& bus) {
+    auto wrapper = std::make_unique<SyncRefusingBus>(bus);
+    refusing = wrapper.get();
+    return wrapper;
+  });
+  bench.bring_up();
+  ASSERT_TRUE(bench.cycle_until([&] { return bench.master().status(kNode1).tpdo1_received >= 3; }, 10));
+  const std::uint64_t failures = bench.master().stats().send_failures;
+  refusing->refuse_next_syncs = 3;
+  ASSERT_TRUE(bench.master().lockstep_cycle()) << bench.log().dump();
+  EXPECT_EQ(refusing->refuse_next_syncs, 0);
+  EXPECT_EQ(bench.master().stats().send_failures, failures);
+  EXPECT_EQ(bench.master().syncs_refused(), 0u);
+  EXPECT_EQ(bench.master().status(kNode1).sync_of_last_tpdo1, bench.master().syncs_sent());
 }
 
 TEST(CanopenMaster, RealTimeCycleReportsAMissingTpdoBeforeTheNextSync) {

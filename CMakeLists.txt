@@ -33,6 +33,12 @@ add_library(legbench_simbody INTERFACE)
 target_include_directories(legbench_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
 target_link_libraries(legbench_simbody INTERFACE ${Simbody_LIBRARIES})
 
+# The project's headers are included as <legbench/plant/...>, <legbench/drivers/...>, as a project built
+# against the install includes them: in the build, include/legbench is a link to the source tree.
+set(LEGBENCH_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${LEGBENCH_INCLUDE_ROOT})
+file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${LEGBENCH_INCLUDE_ROOT}/legbench SYMBOLIC)
+
 add_subdirectory(plant)
 add_subdirectory(drivers)
 add_subdirectory(idl)

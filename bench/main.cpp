@@ -9,8 +9,8 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "bench/commands/command.h"
-#include "bench/config/config_error.h"
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/config/config_error.h>
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "plant/contact_force.h"
+#include <legbench/plant/contact_force.h>
 
 #include <algorithm>
 #include <cmath>

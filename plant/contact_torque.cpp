@@ -1,6 +1,6 @@
-#include "plant/contact_torque.h"
+#include <legbench/plant/contact_torque.h>
 
-#include "plant/kinematics.h"
+#include <legbench/plant/kinematics.h>
 
 namespace legbench::plant {
 

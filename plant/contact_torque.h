@@ -9,8 +9,8 @@
 
 #include <Eigen/Core>
 
-#include "plant/hip_motion.h"
-#include "plant/leg_model.h"
+#include <legbench/plant/hip_motion.h>
+#include <legbench/plant/leg_model.h>
 
 namespace legbench::plant {
 

@@ -1,4 +1,4 @@
-#include "plant/drive_parameters.h"
+#include <legbench/plant/drive_parameters.h>
 
 #include <algorithm>
 #include <cmath>

@@ -11,7 +11,7 @@
 #include <array>
 #include <string>
 
-#include "plant/leg_parameters.h"
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::plant {
 

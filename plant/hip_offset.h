@@ -3,7 +3,7 @@
 // scenario's height, the weight fraction scaled by `weight_scale` (0 = the axis carries the load). x and
 // phi are the scenario's. The identity offset (0, 1) leaves the state as it is.
 
-#include "plant/hip_motion.h"
+#include <legbench/plant/hip_motion.h>
 
 namespace legbench::plant {
 

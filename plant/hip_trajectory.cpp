@@ -1,11 +1,11 @@
-#include "plant/hip_trajectory.h"
+#include <legbench/plant/hip_trajectory.h>
 
 #include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
-#include "plant/number_text.h"
+#include <legbench/plant/number_text.h>
 
 namespace legbench::plant {
 

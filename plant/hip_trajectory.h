@@ -4,8 +4,8 @@
 
 #include <optional>
 
-#include "plant/hip_motion.h"
-#include "plant/trajectory.h"
+#include <legbench/plant/hip_motion.h>
+#include <legbench/plant/trajectory.h>
 
 namespace legbench::plant {
 

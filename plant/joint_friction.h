@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "plant/leg_parameters.h"
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::plant {
 

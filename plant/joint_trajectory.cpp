@@ -1,4 +1,4 @@
-#include "plant/joint_trajectory.h"
+#include <legbench/plant/joint_trajectory.h>
 
 #include <utility>
 

@@ -3,8 +3,8 @@
 
 #include <array>
 
-#include "plant/leg_parameters.h"
-#include "plant/trajectory.h"
+#include <legbench/plant/leg_parameters.h>
+#include <legbench/plant/trajectory.h>
 
 namespace legbench::plant {
 

@@ -1,4 +1,4 @@
-#include "plant/kinematics.h"
+#include <legbench/plant/kinematics.h>
 
 #include <cmath>
 

@@ -6,8 +6,8 @@
 
 #include <Eigen/Geometry>
 
-#include "plant/hip_motion.h"
-#include "plant/leg_model.h"
+#include <legbench/plant/hip_motion.h>
+#include <legbench/plant/leg_model.h>
 
 namespace legbench::plant {
 

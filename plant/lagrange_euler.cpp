@@ -1,12 +1,12 @@
-#include "plant/lagrange_euler.h"
+#include <legbench/plant/lagrange_euler.h>
 
 #include <array>
 #include <cmath>
 
 #include <Eigen/Geometry>  // cross()
 
-#include "plant/dual_number.h"
-#include "plant/joint_friction.h"
+#include <legbench/plant/dual_number.h>
+#include <legbench/plant/joint_friction.h>
 
 // Lagrange-Euler, the paper's equations 4-9, over six generalised coordinates
 //   Q = (x_h, y_h, phi, q1, q2, q3)

@@ -1,4 +1,4 @@
-#include "plant/leg_model.h"
+#include <legbench/plant/leg_model.h>
 
 #include <numbers>
 #include <stdexcept>

@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "plant/leg_parameters.h"
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::plant {
 

@@ -1,11 +1,11 @@
-#include "plant/leg_simulation.h"
+#include <legbench/plant/leg_simulation.h>
 
 #include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
 
-#include "plant/simbody_leg.h"
+#include <legbench/plant/simbody_leg.h>
 
 namespace legbench::plant {
 

@@ -1,12 +1,12 @@
-#include "plant/newton_euler.h"
+#include <legbench/plant/newton_euler.h>
 
 #include <array>
 #include <cmath>
 
 #include <Eigen/Geometry>
 
-#include "plant/joint_friction.h"
-#include "plant/kinematics.h"
+#include <legbench/plant/joint_friction.h>
+#include <legbench/plant/kinematics.h>
 
 // Recursive Newton-Euler (Craig, "Introduction to Robotics", section 6.5), named as in the paper's
 // equations 10-17. Notation: frame i's quantities are expressed in frame i; R_{i+1} = ^i_{i+1}R is the

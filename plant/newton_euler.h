@@ -4,8 +4,8 @@
 // inward pass of forces and moments; joint torque = moment about each z axis. Friction B(qd) and the
 // drives' reflected inertia are added per joint. Fixed-size Eigen, no allocation.
 
-#include "plant/hip_motion.h"
-#include "plant/leg_model.h"
+#include <legbench/plant/hip_motion.h>
+#include <legbench/plant/leg_model.h>
 
 namespace legbench::plant {
 

@@ -1,4 +1,4 @@
-#include "plant/number_text.h"
+#include <legbench/plant/number_text.h>
 
 #include <charconv>
 

@@ -1,7 +1,7 @@
-#include "plant/simbody_inverse_dynamics.h"
+#include <legbench/plant/simbody_inverse_dynamics.h>
 
-#include "plant/joint_friction.h"
-#include "plant/simbody_leg.h"
+#include <legbench/plant/joint_friction.h>
+#include <legbench/plant/simbody_leg.h>
 
 namespace legbench::plant {
 

@@ -1,9 +1,9 @@
-#include "plant/simbody_leg.h"
+#include <legbench/plant/simbody_leg.h>
 
 #include <stdexcept>
 #include <string>
 
-#include "plant/joint_friction.h"
+#include <legbench/plant/joint_friction.h>
 
 namespace legbench::plant {
 

@@ -35,11 +35,11 @@
 
 #include <Eigen/Geometry>
 
-#include "plant/simbody_compat.h"  // includes <Simbody.h>; see there why only through it
+#include <legbench/plant/simbody_compat.h>  // includes <Simbody.h>; see there why only through it
 
-#include "plant/contact_force.h"
-#include "plant/hip_motion.h"
-#include "plant/leg_model.h"
+#include <legbench/plant/contact_force.h>
+#include <legbench/plant/hip_motion.h>
+#include <legbench/plant/leg_model.h>
 
 namespace legbench::plant {
 

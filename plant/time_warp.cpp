@@ -1,8 +1,8 @@
-#include "plant/time_warp.h"
+#include <legbench/plant/time_warp.h>
 
 #include <string>
 
-#include "plant/number_text.h"
+#include <legbench/plant/number_text.h>
 
 namespace legbench::plant {
 

@@ -1,4 +1,4 @@
-#include "plant/trajectory.h"
+#include <legbench/plant/trajectory.h>
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "plant/number_text.h"
+#include <legbench/plant/number_text.h>
 
 namespace legbench::plant {
 

@@ -1,4 +1,4 @@
-#include "plant/warped_motion.h"
+#include <legbench/plant/warped_motion.h>
 
 namespace legbench::plant {
 

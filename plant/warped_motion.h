@@ -5,10 +5,10 @@
 // The daemon uses it for its targets and feed-forward; the drive emulator's hip (a hip-motion robot
 // that follows the scenario time the daemon sends it) uses WarpedHipMotion. Allocation-free.
 
-#include "plant/hip_motion.h"
-#include "plant/hip_offset.h"
-#include "plant/joint_trajectory.h"
-#include "plant/time_warp.h"
+#include <legbench/plant/hip_motion.h>
+#include <legbench/plant/hip_offset.h>
+#include <legbench/plant/joint_trajectory.h>
+#include <legbench/plant/time_warp.h>
 
 namespace legbench::plant {
 

@@ -40,7 +40,7 @@ legbench_test_folder(bench_tests bench legbench_bench)
 legbench_test_folder(run_tests bench/run legbench_bench)
 # The dashboard: its server, its feed and Foxglove over real WebSockets, and its page in headless Chromium.
 legbench_test_folder(dashboard_tests bench/dashboard legbench_bench legbench_web_test_support nlohmann_json::nlohmann_json)
-legbench_test_folder(loop_tests bench/loop legbench_loop)
+legbench_test_folder(timing_tests bench/timing legbench_timing)
 
 # The real-time run of the daemon: alone on the machine (RUN_SERIAL), as a bench runs.
 file(GLOB realtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/realtime/*_test.cpp)

@@ -8,10 +8,10 @@
 #include <memory>
 #include <string>
 
-#include "bench/commands/bench_latency.h"
-#include "bench/commands/bench_lockstep.h"
-#include "bench/commands/command.h"
-#include "bench/config/bench_config.h"
+#include <legbench/bench/commands/bench_latency.h>
+#include <legbench/bench/commands/bench_lockstep.h>
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/config/bench_config.h>
 
 namespace legbench::commands {
 

@@ -1,4 +1,4 @@
-#include "bench/commands/bench_latency.h"
+#include <legbench/bench/commands/bench_latency.h>
 
 #include <poll.h>
 
@@ -18,17 +18,17 @@
 
 #include <spdlog/spdlog.h>
 
-#include "bench/commands/child_process.h"
-#include "bench/commands/command.h"
-#include "bench/commands/cyclictest_run.h"
-#include "bench/commands/machine_info.h"
-#include "bench/commands/progress_line.h"
-#include "bench/commands/stop_signals.h"
-#include "bench/commands/temporary_directory.h"
-#include "bench/commands/text_table.h"
-#include "bench/loop/cycle_stats.h"
-#include "bench/loop/realtime_clock.h"
-#include "bench/loop/realtime_setup.h"
+#include <legbench/bench/commands/child_process.h>
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/cyclictest_run.h>
+#include <legbench/bench/commands/machine_info.h>
+#include <legbench/bench/commands/progress_line.h>
+#include <legbench/bench/commands/stop_signals.h>
+#include <legbench/bench/commands/temporary_directory.h>
+#include <legbench/bench/commands/text_table.h>
+#include <legbench/bench/timing/cycle_stats.h>
+#include <legbench/bench/timing/realtime_clock.h>
+#include <legbench/bench/timing/realtime_setup.h>
 
 namespace legbench::commands {
 
@@ -45,7 +45,7 @@ constexpr double kMicrosecondsPerSecond = 1e6;
 // thread stays free to report progress and watch for signals at normal priority.
 class ClockMeasurement {
  public:
-  ClockMeasurement(const loop::RealtimeOptions& realtime, std::chrono::nanoseconds period, std::uint64_t cycles)
+  ClockMeasurement(const timing::RealtimeOptions& realtime, std::chrono::nanoseconds period, std::uint64_t cycles)
       : thread_([this, realtime, period, cycles] { run(realtime, period, cycles); }) {}
   ~ClockMeasurement() {
     request_stop();
@@ -55,11 +55,11 @@ class ClockMeasurement {
   ClockMeasurement& operator=(const ClockMeasurement&) = delete;
 
   // What the real-time set-up achieved; waits until the thread has applied it.
-  const loop::RealtimeReport& realtime_report() const {
+  const timing::RealtimeReport& realtime_report() const {
     set_up_.wait(false);
     return realtime_;
   }
-  const loop::CycleStats& stats() const { return stats_; }
+  const timing::CycleStats& stats() const { return stats_; }
   bool done() const { return done_.load(); }
   void request_stop() { stop_.store(true); }
   // Waits for the thread's end (the duration's last cycle, or the cycle after request_stop()).
@@ -68,23 +68,23 @@ class ClockMeasurement {
   }
 
  private:
-  void run(const loop::RealtimeOptions& options, std::chrono::nanoseconds period, std::uint64_t cycles) {
-    realtime_ = loop::apply_realtime_setup(options);
+  void run(const timing::RealtimeOptions& options, std::chrono::nanoseconds period, std::uint64_t cycles) {
+    realtime_ = timing::apply_realtime_setup(options);
     set_up_.store(true);
     set_up_.notify_all();
     // The daemon's loop less its work: each cycle is a wake-up and nothing else, so every sample is
     // the scheduler's lateness alone.
-    loop::RealTimeClock clock(period);
+    timing::RealTimeClock clock(period);
     while (!stop_.load(std::memory_order_relaxed)) {
-      const loop::CycleTiming timing = clock.wait_next_cycle();
+      const timing::CycleTiming timing = clock.wait_next_cycle();
       stats_.record(timing);
       if (timing.cycle + 1 >= cycles) break;  // the grid's last period boundary of the duration
     }
     done_.store(true);
   }
 
-  loop::RealtimeReport realtime_;
-  loop::CycleStats stats_;
+  timing::RealtimeReport realtime_;
+  timing::CycleStats stats_;
   std::atomic<bool> set_up_{false};
   std::atomic<bool> stop_{false};
   std::atomic<bool> done_{false};
@@ -97,8 +97,8 @@ std::string join(const std::vector<std::string>& words) {
   return text;
 }
 
-std::vector<std::string> latency_cells(const std::string& source, const loop::LatencySnapshot& latency) {
-  const loop::LatencySummary s = loop::summarize(latency);
+std::vector<std::string> latency_cells(const std::string& source, const timing::LatencySnapshot& latency) {
+  const timing::LatencySummary s = timing::summarize(latency);
   return {source, fixed(s.p50_us, 1), fixed(s.p99_us, 1), fixed(s.p999_us, 1), fixed(s.max_us, 1),
           std::to_string(latency.count())};
 }
@@ -182,14 +182,14 @@ int run_latency_bench(const LatencyBenchOptions& options) {
       std::max(1.0, std::round(options.duration_s * kMicrosecondsPerSecond / static_cast<double>(period.count()))));
   const double duration_s = static_cast<double>(cycles) * static_cast<double>(period.count()) / kMicrosecondsPerSecond;
 
-  loop::RealtimeOptions realtime;
+  timing::RealtimeOptions realtime;
   realtime.fifo_priority = options.priority;
   if (options.cpu >= 0) realtime.cpus = {options.cpu};
 
   ProgressLine progress(options.quiet);
-  loop::RealtimeReport report;
-  loop::CycleStatsReader reader;
-  loop::CycleSummary summary;
+  timing::RealtimeReport report;
+  timing::CycleStatsReader reader;
+  timing::CycleSummary summary;
   int stop_signal = 0;
   {
     ClockMeasurement measurement(realtime, period, cycles);

@@ -1,6 +1,6 @@
 #pragma once
 // `legbench bench latency`: the wake-up latency of the bench loop's real-time clock
-// (bench/loop/realtime_clock.h) on this machine, with the loop's own real-time set-up
+// (bench/timing/realtime_clock.h) on this machine, with the loop's own real-time set-up
 // (realtime_setup.h) and instrumentation (cycle_stats.h), and then — never at the same time, so
 // that neither disturbs the other — cyclictest's for the same period, priority and number of
 // wake-ups, when rt-tests is installed. One table (stdout): p50, p99, p99.9, max and samples per row.

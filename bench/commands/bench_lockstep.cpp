@@ -1,4 +1,4 @@
-#include "bench/commands/bench_lockstep.h"
+#include <legbench/bench/commands/bench_lockstep.h>
 
 #include <chrono>
 #include <cmath>
@@ -15,16 +15,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/commands/child_process.h"
-#include "bench/commands/command.h"
-#include "bench/commands/machine_info.h"
-#include "bench/commands/progress_line.h"
-#include "bench/commands/stop_signals.h"
-#include "bench/commands/temporary_directory.h"
-#include "bench/commands/text_table.h"
-#include "bench/config/config_error.h"
-#include "bench/loop/cycle_stats.h"
-#include "bench/loop/latency_histogram.h"
+#include <legbench/bench/commands/child_process.h>
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/machine_info.h>
+#include <legbench/bench/commands/progress_line.h>
+#include <legbench/bench/commands/stop_signals.h>
+#include <legbench/bench/commands/temporary_directory.h>
+#include <legbench/bench/commands/text_table.h>
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/timing/cycle_stats.h>
+#include <legbench/bench/timing/latency_histogram.h>
 
 namespace legbench::commands {
 
@@ -34,7 +34,7 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 constexpr auto kProgressTick = 500ms;
-// The run report (bench/run/run_report.h).
+// The run report (bench/report/run_report.h).
 constexpr const char* kReportNames[] = {"summary.json"};
 constexpr std::size_t kStderrTailLines = 20;
 constexpr double kNanosecondsPerMicrosecond = 1000.0;
@@ -78,12 +78,12 @@ double number_at(const nlohmann::json& report, const std::string& pointer, const
 
 // Where the compute-time figures of the table come from.
 struct ComputeTime {
-  loop::LatencySummary figures;
+  timing::LatencySummary figures;
   std::string source;
 };
 
 // The report's loop.compute_time: in lockstep the host's wall time per cycle, the exchange with the
-// emulated drives included (bench/loop/lockstep_clock.h).
+// emulated drives included (bench/timing/lockstep_clock.h).
 ComputeTime compute_time_of(const nlohmann::json& report, const fs::path& report_path) {
   const std::string compute = "/loop/compute_time/";
   ComputeTime time;

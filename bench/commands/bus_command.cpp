@@ -45,17 +45,17 @@
 #include <system_error>
 #include <vector>
 
-#include "bench/commands/command.h"
-#include "bench/commands/stop_signals.h"
-#include "bench/config/config_error.h"
-#include "bench/config/input_file.h"
-#include "drivers/can/bus.h"
-#include "drivers/can/bus_error.h"
-#include "drivers/can/bus_url.h"
-#include "drivers/can/candump_log.h"
-#include "drivers/can/file_descriptor.h"
-#include "drivers/can/hub_stats.h"
-#include "drivers/can/virtual_hub.h"
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/stop_signals.h>
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/config/input_file.h>
+#include <legbench/drivers/can/bus.h>
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/bus_url.h>
+#include <legbench/drivers/can/candump_log.h>
+#include <legbench/drivers/can/file_descriptor.h>
+#include <legbench/drivers/can/hub_stats.h>
+#include <legbench/drivers/can/virtual_hub.h>
 
 namespace legbench::commands {
 

@@ -1,6 +1,6 @@
 // `legbench check DIR`: judges a recorded run again — a DDS recording of `legbench record` or a run
 // folder of `legbench run` — from its samples.csv, events.log and scenario.yaml, with the daemon's own
-// statistics and acceptance code (bench/run/judge_recording.h, acceptance.h), and compares the result
+// statistics and acceptance code (bench/report/judge_recording.h, acceptance.h), and compares the result
 // with the daemon's verdict check by check.
 
 #include <algorithm>
@@ -16,16 +16,16 @@
 
 #include <fmt/format.h>
 
-#include "bench/commands/command.h"
-#include "bench/commands/recorded_run.h"
-#include "bench/config/bench_config.h"
-#include "bench/config/config_error.h"
-#include "bench/config/scenario.h"
-#include "bench/run/acceptance.h"
-#include "bench/run/events_log.h"
-#include "bench/run/judge_recording.h"
-#include "bench/run/samples_table.h"
-#include "bench/run/verdict_text.h"
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/recorded_run.h>
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/run/acceptance.h>
+#include <legbench/bench/run/events_log.h>
+#include <legbench/bench/report/judge_recording.h>
+#include <legbench/bench/report/samples_table.h>
+#include <legbench/bench/report/verdict_text.h>
 
 namespace legbench::commands {
 
@@ -206,7 +206,7 @@ int run_check(const CheckOptions& options) {
   if (safe_stop_s) std::printf("  SAFE STOP at %.6f s (the supervisor's event)\n", *safe_stop_s);
   for (const std::string& note : run.notes) std::printf("  note: %s\n", note.c_str());
   std::printf("\nChecks\n");
-  // The daemon's summary's layout (bench/run/run_report.cpp, summary_text).
+  // The daemon's summary's layout (bench/report/run_report.cpp, summary_text).
   const auto print_check = [](const bench::AcceptanceCheck& c) {
     const std::string measured = c.judged() ? fmt::format("{:.6g}", c.measured) : "-";
     std::printf("  %-34s %12s %-8s limit %-10.6g %s\n", c.name.c_str(), measured.c_str(), c.unit.c_str(), c.limit,

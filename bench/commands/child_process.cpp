@@ -1,4 +1,4 @@
-#include "bench/commands/child_process.h"
+#include <legbench/bench/commands/child_process.h>
 
 #include <fcntl.h>
 #include <poll.h>
@@ -15,8 +15,8 @@
 #include <string_view>
 #include <thread>
 
-#include "drivers/can/bus_error.h"
-#include "drivers/can/file_descriptor.h"
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/file_descriptor.h>
 
 extern char** environ;
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/commands/stop_signals.h"
+#include <legbench/bench/commands/stop_signals.h>
 
 namespace legbench::commands {
 

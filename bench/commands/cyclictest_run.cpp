@@ -1,4 +1,4 @@
-#include "bench/commands/cyclictest_run.h"
+#include <legbench/bench/commands/cyclictest_run.h>
 
 #include <algorithm>
 #include <charconv>

@@ -2,7 +2,7 @@
 // cyclictest (rt-tests), the reference for wake-up latency on Linux, as `legbench bench latency`
 // runs it after its own measurement: the same period, priority, memory locking, CPU and number of
 // wake-ups, one thread, a histogram at 1 us resolution (-h) and only the summary at the end (-q).
-// Its output is read back into the bench's own histogram (bench/loop/latency_histogram.h), so that
+// Its output is read back into the bench's own histogram (bench/timing/latency_histogram.h), so that
 // both rows of the table come from the same percentile arithmetic.
 //
 // The -q -h output this reads (cyclictest 2.x), one bucket per microsecond, then the totals:
@@ -23,7 +23,7 @@
 #include <string_view>
 #include <vector>
 
-#include "bench/loop/latency_histogram.h"
+#include <legbench/bench/timing/latency_histogram.h>
 
 namespace legbench::commands {
 
@@ -47,7 +47,7 @@ std::vector<std::string> cyclictest_arguments(const CyclictestSettings& settings
 struct CyclictestResult {
   // Every wake-up at its bucket's microsecond; the overflows at the reported max (never below
   // what they were), so that the max is exact. On the heap: the histogram has 28 KiB of buckets.
-  std::unique_ptr<loop::LatencySnapshot> latency = std::make_unique<loop::LatencySnapshot>();
+  std::unique_ptr<timing::LatencySnapshot> latency = std::make_unique<timing::LatencySnapshot>();
   std::uint64_t overflows = 0;
 };
 

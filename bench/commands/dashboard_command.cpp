@@ -15,11 +15,11 @@
 
 #include <spdlog/spdlog.h>
 
-#include "bench/commands/command.h"
-#include "bench/commands/stop_signals.h"
-#include "bench/dashboard/dashboard_server.h"
-#include "bench/dashboard/dds_feed.h"
-#include "bench/telemetry/cyclone_config.h"
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/stop_signals.h>
+#include <legbench/bench/dashboard/dashboard_server.h>
+#include <legbench/bench/dashboard/dds_feed.h>
+#include <legbench/bench/telemetry/cyclone_config.h>
 
 namespace legbench::commands {
 

@@ -31,24 +31,24 @@
 #include <string_view>
 #include <vector>
 
-#include "bench/commands/command.h"
-#include "bench/commands/stop_signals.h"
-#include "bench/config/bench_config.h"
-#include "bench/config/scenario.h"
-#include "bench/loop/realtime_setup.h"
-#include "bench/run/emulated_bench.h"
-#include "drivers/can/bus.h"
-#include "drivers/can/bus_error.h"
-#include "drivers/can/bus_url.h"
-#include "drivers/can/file_descriptor.h"
-#include "drivers/can/virtual_hub.h"
-#include "drivers/canopen/emcy.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/cia402/state_machine.h"
-#include "drivers/emulator/drive_emulator.h"
-#include "drivers/emulator/emulator_runner.h"
-#include "drivers/emulator/fault_spec.h"
-#include "plant/leg_parameters.h"
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/stop_signals.h>
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/timing/realtime_setup.h>
+#include <legbench/bench/run/emulated_bench.h>
+#include <legbench/drivers/can/bus.h>
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/bus_url.h>
+#include <legbench/drivers/can/file_descriptor.h>
+#include <legbench/drivers/can/virtual_hub.h>
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/cia402/state_machine.h>
+#include <legbench/drivers/emulator/drive_emulator.h>
+#include <legbench/drivers/emulator/emulator_runner.h>
+#include <legbench/drivers/emulator/fault_spec.h>
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::commands {
 
@@ -180,7 +180,7 @@ int run_emulate(const EmulateOptions& options) {
   // In real time the emulated drives stand for hardware: their memory locked as the daemon's is (the
   // embedded ones share it), so that no page fault delays a SYNC's answer.
   if (!options.lockstep && bench.realtime.lock_memory) {
-    const loop::RealtimeReport realtime = loop::apply_realtime_setup(
+    const timing::RealtimeReport realtime = timing::apply_realtime_setup(
         {.lock_memory = true, .fifo_priority = std::nullopt, .cpus = {}, .prefault_stack_kib = 0, .timer_slack_ns = std::nullopt});
     for (const std::string& warning : realtime.warnings()) spdlog::warn("{}", warning);
   }

@@ -1,4 +1,4 @@
-#include "bench/commands/machine_info.h"
+#include <legbench/bench/commands/machine_info.h>
 
 #include <sched.h>
 #include <sys/utsname.h>

@@ -17,12 +17,12 @@
 
 #include <spdlog/spdlog.h>
 
-#include "bench/commands/command.h"
-#include "bench/config/drive_data.h"
-#include "bench/config/scenario.h"
-#include "bench/plant_analysis.h"
-#include "bench/gnuplot.h"
-#include "bench/plant_report.h"
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/report/plant_analysis.h>
+#include <legbench/bench/report/gnuplot.h>
+#include <legbench/bench/report/plant_report.h>
 
 namespace legbench::commands {
 

@@ -1,4 +1,4 @@
-#include "bench/commands/progress_line.h"
+#include <legbench/bench/commands/progress_line.h>
 
 #include <unistd.h>
 

@@ -16,13 +16,13 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include "bench/commands/command.h"
-#include "bench/commands/progress_line.h"
-#include "bench/commands/run_recording.h"
-#include "bench/commands/stop_signals.h"
-#include "bench/run/verdict_text.h"
-#include "bench/telemetry/cyclone_config.h"
-#include "bench/telemetry/dds_recorder.h"
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/progress_line.h>
+#include <legbench/bench/commands/run_recording.h>
+#include <legbench/bench/commands/stop_signals.h>
+#include <legbench/bench/report/verdict_text.h>
+#include <legbench/bench/telemetry/cyclone_config.h>
+#include <legbench/bench/telemetry/dds_recorder.h>
 
 namespace legbench::commands {
 

@@ -1,15 +1,15 @@
 // load_recorded_run: see recorded_run.h.
 
-#include "bench/commands/recorded_run.h"
+#include <legbench/bench/commands/recorded_run.h>
 
 #include <algorithm>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
 
-#include "bench/config/config_error.h"
-#include "bench/config/input_file.h"
-#include "bench/run/check_state_json.h"
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/config/input_file.h>
+#include <legbench/bench/report/check_state_json.h>
 
 namespace legbench::commands {
 

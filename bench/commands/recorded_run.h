@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/telemetry/check_state.h"
+#include <legbench/bench/telemetry/check_state.h>
 
 namespace legbench::commands {
 

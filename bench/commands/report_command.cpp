@@ -1,14 +1,14 @@
 // `legbench report RUN_DIR [--html OUT.html]`: a run folder's report as one self-contained HTML file
-// (bench/run/html_report.h) — the one the daemon writes as report.html, made again for any folder.
+// (bench/report/html_report.h) — the one the daemon writes as report.html, made again for any folder.
 
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
 
-#include "bench/commands/command.h"
-#include "bench/config/config_error.h"
-#include "bench/run/html_report.h"
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/report/html_report.h>
 
 namespace legbench::commands {
 

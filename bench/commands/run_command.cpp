@@ -23,47 +23,47 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include "bench/commands/command.h"
-#include "bench/commands/stop_signals.h"
-#include "bench/config/bench_config.h"
-#include "bench/config/config_error.h"
-#include "bench/config/drive_data.h"
-#include "bench/config/leg_parameters_yaml.h"
-#include "bench/config/scenario.h"
-#include "bench/config/text_checks.h"
-#include "bench/config/yaml_location.h"
-#include "bench/loop/cycle_stats.h"
-#include "bench/loop/lockstep_clock.h"
-#include "bench/loop/realtime_clock.h"
-#include "bench/loop/realtime_setup.h"
-#include "bench/run/acceptance.h"
-#include "bench/gnuplot.h"
-#include "bench/run/bring_up_check.h"
-#include "bench/run/bench_loop.h"
-#include "bench/run/bus_log.h"
-#include "bench/run/html_report.h"
-#include "bench/run/run_figures.h"
-#include "bench/run/drive_setup.h"
-#include "bench/run/embedded_bench.h"
-#include "bench/run/judge_recording.h"
-#include "bench/run/mode_control.h"
-#include "bench/run/model_check.h"
-#include "bench/run/recorded_statistics.h"
-#include "bench/run/recording_health.h"
-#include "bench/run/samples_table.h"
-#include "bench/run/run_recorder.h"
-#include "bench/run/run_report.h"
-#include "bench/run/verdict_text.h"
-#include "bench/telemetry/cyclone_config.h"
-#include "bench/telemetry/dds_publisher.h"
-#include "bench/telemetry/telemetry_queue.h"
-#include "drivers/can/bus_error.h"
-#include "drivers/can/bus_url.h"
-#include "drivers/emulator/fault_spec.h"
-#include "drivers/master/bus_clock.h"
-#include "drivers/master/canopen_master.h"
-#include "drivers/master/drive_control.h"
-#include "plant/drive_parameters.h"
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/stop_signals.h>
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/leg_parameters_yaml.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/config/text_checks.h>
+#include <legbench/bench/config/yaml_location.h>
+#include <legbench/bench/timing/cycle_stats.h>
+#include <legbench/bench/timing/lockstep_clock.h>
+#include <legbench/bench/timing/realtime_clock.h>
+#include <legbench/bench/timing/realtime_setup.h>
+#include <legbench/bench/run/acceptance.h>
+#include <legbench/bench/report/gnuplot.h>
+#include <legbench/bench/run/bring_up_check.h>
+#include <legbench/bench/run/bench_loop.h>
+#include <legbench/bench/run/bus_log.h>
+#include <legbench/bench/report/html_report.h>
+#include <legbench/bench/report/run_figures.h>
+#include <legbench/bench/run/drive_setup.h>
+#include <legbench/bench/run/embedded_bench.h>
+#include <legbench/bench/report/judge_recording.h>
+#include <legbench/bench/run/mode_control.h>
+#include <legbench/bench/report/model_check.h>
+#include <legbench/bench/report/recorded_statistics.h>
+#include <legbench/bench/run/recording_health.h>
+#include <legbench/bench/report/samples_table.h>
+#include <legbench/bench/run/run_recorder.h>
+#include <legbench/bench/report/run_report.h>
+#include <legbench/bench/report/verdict_text.h>
+#include <legbench/bench/telemetry/cyclone_config.h>
+#include <legbench/bench/telemetry/dds_publisher.h>
+#include <legbench/bench/telemetry/telemetry_queue.h>
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/bus_url.h>
+#include <legbench/drivers/emulator/fault_spec.h>
+#include <legbench/drivers/master/bus_clock.h>
+#include <legbench/drivers/master/canopen_master.h>
+#include <legbench/drivers/master/drive_control.h>
+#include <legbench/plant/drive_parameters.h>
 
 namespace legbench::commands {
 
@@ -145,10 +145,10 @@ class ProgressReporter {
   void run() {
     const auto start = std::chrono::steady_clock::now();
     auto next_line = start;
-    loop::CycleStatsReader reader;
+    timing::CycleStatsReader reader;
     while (!done_.load()) {
       std::this_thread::sleep_for(500ms);
-      loop::CycleSummary summary;
+      timing::CycleSummary summary;
       const bool have = reader.read(loop_.cycle_stats(), summary);
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double progress = loop_.progress();
@@ -202,7 +202,7 @@ class ProgressReporter {
 };
 
 // What is judged from the run's own recording: the motor duty and stance force
-// (bench/run/recorded_statistics.h) and the model check (bench/run/model_check.h); a run with no gait
+// (bench/report/recorded_statistics.h) and the model check (bench/report/model_check.h); a run with no gait
 // in it (a safe stop before) has no model check. A recording that cannot be judged is a failed check
 // (recording_judged), never checks left out; a model_check.csv that cannot be written is a loss of the
 // recording (recording_complete).
@@ -413,11 +413,11 @@ int run_daemon(const RunOptions& options) {
   }
 
   std::unique_ptr<master::BusClock> bus_clock;
-  std::unique_ptr<loop::LoopClock> loop_clock;
+  std::unique_ptr<timing::LoopClock> loop_clock;
   const auto period = std::chrono::milliseconds(bench.sync_period_ms);
   if (options.lockstep) {
     bus_clock = std::make_unique<master::LockstepBusClock>();
-    loop_clock = std::make_unique<loop::LockstepClock>(period);
+    loop_clock = std::make_unique<timing::LockstepClock>(period);
   } else {
     bus_clock = std::make_unique<master::SteadyBusClock>();
   }
@@ -443,16 +443,16 @@ int run_daemon(const RunOptions& options) {
     if (notable.size() < 200) notable.push_back(fmt::format("{:.6f} s {}: {}", t, e.source.view(), e.text.view()));
   }, &health);
 
-  loop::RealtimeReport realtime;
+  timing::RealtimeReport realtime;
   if (!options.lockstep) {
-    loop::RealtimeOptions rt;
+    timing::RealtimeOptions rt;
     rt.lock_memory = bench.realtime.lock_memory;
     rt.fifo_priority = bench.realtime.priority > 0 ? std::optional<int>(bench.realtime.priority) : std::nullopt;
     if (bench.realtime.cpu >= 0) rt.cpus = {bench.realtime.cpu};
-    realtime = loop::apply_realtime_setup(rt);
+    realtime = timing::apply_realtime_setup(rt);
     for (const std::string& warning : realtime.warnings()) spdlog::warn("{}", warning);
     spdlog::info("{}", realtime.summary());
-    loop_clock = std::make_unique<loop::RealTimeClock>(period);
+    loop_clock = std::make_unique<timing::RealTimeClock>(period);
   }
 
   bench::LoopParts parts{master, {drives[0].get(), drives[1].get(), drives[2].get()}, *loop_clock, *bus, recorder,
@@ -495,8 +495,8 @@ int run_daemon(const RunOptions& options) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   // What the recording holds: the model check and the figures, then the verdict over all of it.
-  loop::CycleStatsReader reader;
-  loop::CycleSummary cycles;
+  timing::CycleStatsReader reader;
+  timing::CycleSummary cycles;
   reader.read(loop.cycle_stats(), cycles);
   outcome.statistics.wakeup_latency_p999_s = cycles.wakeup_latency.p999_us * 1e-6;
   // The loss as of the loop's last sample written (bounded wait for the writer thread), the same

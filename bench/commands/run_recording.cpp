@@ -1,6 +1,6 @@
 // RunRecording: see run_recording.h.
 
-#include "bench/commands/run_recording.h"
+#include <legbench/bench/commands/run_recording.h>
 
 #include <array>
 #include <cmath>
@@ -13,9 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/run/events_log.h"
-#include "bench/run/run_recorder.h"
-#include "bench/run/text_escaping.h"
+#include <legbench/bench/run/events_log.h>
+#include <legbench/bench/run/run_recorder.h>
+#include <legbench/bench/run/text_escaping.h>
 
 namespace legbench::commands {
 
@@ -206,7 +206,7 @@ void RunRecording::add(const telemetry::Received<telemetry::AcceptanceResultSamp
     const telemetry::AcceptanceCheckSample& c = result.sample.checks[i];
     const bool judged = c.state != telemetry::CheckState::not_judged;
     not_judged_ += judged ? 0 : 1;
-    // As summary.json has them (bench/run/run_report.cpp): measured null when not judged, `passed`
+    // As summary.json has them (bench/report/run_report.cpp): measured null when not judged, `passed`
     // for the readers before `state`.
     checks.push_back({{"name", std::string(c.name.view())},
                       {"measured", judged ? nlohmann::json(c.measured) : nlohmann::json(nullptr)},

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/telemetry/dds_recorder.h"
+#include <legbench/bench/telemetry/dds_recorder.h>
 
 namespace legbench::commands {
 

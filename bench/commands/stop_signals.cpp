@@ -1,4 +1,4 @@
-#include "bench/commands/stop_signals.h"
+#include <legbench/bench/commands/stop_signals.h>
 
 #include <signal.h>
 #include <sys/signalfd.h>
@@ -6,7 +6,7 @@
 
 #include <stdexcept>
 
-#include "drivers/can/bus_error.h"
+#include <legbench/drivers/can/bus_error.h>
 
 namespace legbench::commands {
 

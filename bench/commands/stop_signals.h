@@ -9,7 +9,7 @@
 // before signalfd sees them, and `kill -INT` could not stop the command; candump and canplayer install
 // their handlers regardless, and so does this (blocked first, so nothing is lost).
 
-#include "drivers/can/file_descriptor.h"
+#include <legbench/drivers/can/file_descriptor.h>
 
 namespace legbench::commands {
 

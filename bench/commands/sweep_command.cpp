@@ -26,21 +26,21 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
-#include "bench/commands/child_process.h"
-#include "bench/commands/command.h"
-#include "bench/commands/progress_line.h"
-#include "bench/commands/stop_signals.h"
-#include "bench/commands/sweep_map.h"
-#include "bench/commands/sweep_plan.h"
-#include "bench/commands/sweep_table.h"
-#include "bench/commands/text_table.h"
-#include "bench/config/bench_config.h"
-#include "bench/config/config_error.h"
-#include "bench/config/scenario.h"
-#include "bench/run/bring_up.h"
-#include "bench/run/bring_up_check.h"
-#include "bench/run/embedded_bench.h"
-#include "bench/run/run_report.h"
+#include <legbench/bench/commands/child_process.h>
+#include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/progress_line.h>
+#include <legbench/bench/commands/stop_signals.h>
+#include <legbench/bench/commands/sweep_map.h>
+#include <legbench/bench/commands/sweep_plan.h>
+#include <legbench/bench/commands/sweep_table.h>
+#include <legbench/bench/commands/text_table.h>
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/run/bring_up.h>
+#include <legbench/bench/run/bring_up_check.h>
+#include <legbench/bench/run/embedded_bench.h>
+#include <legbench/bench/report/run_report.h>
 
 namespace legbench::commands {
 

@@ -1,4 +1,4 @@
-#include "bench/commands/sweep_map.h"
+#include <legbench/bench/commands/sweep_map.h>
 
 #include <algorithm>
 #include <cctype>
@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "bench/gnuplot.h"
+#include <legbench/bench/report/gnuplot.h>
 
 namespace legbench::commands {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/commands/sweep_table.h"
+#include <legbench/bench/commands/sweep_table.h>
 
 namespace legbench::commands {
 

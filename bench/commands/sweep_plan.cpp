@@ -1,4 +1,4 @@
-#include "bench/commands/sweep_plan.h"
+#include <legbench/bench/commands/sweep_plan.h>
 
 #include <algorithm>
 #include <charconv>
@@ -8,10 +8,10 @@
 
 #include <fmt/format.h>
 
-#include "bench/config/config_error.h"
-#include "bench/config/drive_data.h"
-#include "bench/config/text_checks.h"
-#include "bench/config/yaml_location.h"
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/text_checks.h>
+#include <legbench/bench/config/yaml_location.h>
 
 namespace legbench::commands {
 

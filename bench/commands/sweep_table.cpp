@@ -1,4 +1,4 @@
-#include "bench/commands/sweep_table.h"
+#include <legbench/bench/commands/sweep_table.h>
 
 #include <algorithm>
 #include <fstream>
@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "bench/run/text_escaping.h"
+#include <legbench/bench/run/text_escaping.h>
 
 namespace legbench::commands {
 

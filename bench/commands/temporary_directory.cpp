@@ -1,4 +1,4 @@
-#include "bench/commands/temporary_directory.h"
+#include <legbench/bench/commands/temporary_directory.h>
 
 #include <stdlib.h>
 
@@ -7,7 +7,7 @@
 #include <system_error>
 #include <vector>
 
-#include "drivers/can/bus_error.h"
+#include <legbench/drivers/can/bus_error.h>
 
 namespace legbench::commands {
 

@@ -1,4 +1,4 @@
-#include "bench/commands/text_table.h"
+#include <legbench/bench/commands/text_table.h>
 
 #include <algorithm>
 #include <cstdio>

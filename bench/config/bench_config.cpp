@@ -1,4 +1,4 @@
-#include "bench/config/bench_config.h"
+#include <legbench/bench/config/bench_config.h>
 
 #include <charconv>
 #include <climits>
@@ -6,10 +6,10 @@
 #include <numbers>
 #include <set>
 
-#include "bench/config/drive_data.h"
-#include "bench/config/text_checks.h"
-#include "bench/config/yaml_location.h"
-#include "plant/number_text.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/text_checks.h>
+#include <legbench/bench/config/yaml_location.h>
+#include <legbench/plant/number_text.h>
 
 namespace legbench::config {
 

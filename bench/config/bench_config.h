@@ -49,8 +49,8 @@
 #include <string>
 #include <string_view>
 
-#include "plant/drive_parameters.h"
-#include "plant/leg_parameters.h"
+#include <legbench/plant/drive_parameters.h>
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::config {
 

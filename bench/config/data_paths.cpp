@@ -1,6 +1,6 @@
 // find_data_root and data_path: see data_paths.h.
 
-#include "bench/config/data_paths.h"
+#include <legbench/bench/config/data_paths.h>
 
 #include <array>
 #include <fstream>

@@ -1,12 +1,12 @@
-#include "bench/config/drive_data.h"
+#include <legbench/bench/config/drive_data.h>
 
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <string>
 
-#include "bench/config/yaml_location.h"
-#include "plant/number_text.h"
+#include <legbench/bench/config/yaml_location.h>
+#include <legbench/plant/number_text.h>
 
 namespace legbench::config {
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "plant/drive_parameters.h"
+#include <legbench/plant/drive_parameters.h>
 
 namespace legbench::config {
 

@@ -1,4 +1,4 @@
-#include "bench/config/input_file.h"
+#include <legbench/bench/config/input_file.h>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "bench/config/config_error.h"
+#include <legbench/bench/config/config_error.h>
 
 namespace legbench::config {
 

@@ -1,4 +1,4 @@
-#include "bench/config/leg_parameters_yaml.h"
+#include <legbench/bench/config/leg_parameters_yaml.h>
 
 #include <algorithm>
 #include <array>
@@ -7,8 +7,8 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "bench/config/yaml_location.h"
-#include "plant/number_text.h"
+#include <legbench/bench/config/yaml_location.h>
+#include <legbench/plant/number_text.h>
 
 namespace legbench::config {
 

@@ -21,8 +21,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "plant/drive_parameters.h"
-#include "plant/leg_parameters.h"
+#include <legbench/plant/drive_parameters.h>
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::config {
 

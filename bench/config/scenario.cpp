@@ -1,4 +1,4 @@
-#include "bench/config/scenario.h"
+#include <legbench/bench/config/scenario.h>
 
 #include <cmath>
 #include <numbers>
@@ -6,12 +6,12 @@
 #include <utility>
 #include <vector>
 
-#include "bench/config/drive_data.h"
-#include "bench/config/leg_parameters_yaml.h"
-#include "bench/config/text_checks.h"
-#include "bench/config/yaml_location.h"
-#include "plant/leg_model.h"
-#include "plant/number_text.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/leg_parameters_yaml.h>
+#include <legbench/bench/config/text_checks.h>
+#include <legbench/bench/config/yaml_location.h>
+#include <legbench/plant/leg_model.h>
+#include <legbench/plant/number_text.h>
 
 namespace legbench::config {
 

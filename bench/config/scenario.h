@@ -61,12 +61,12 @@
 #include <string>
 #include <string_view>
 
-#include "plant/drive_parameters.h"
-#include "plant/hip_trajectory.h"
-#include "plant/joint_trajectory.h"
-#include "plant/leg_parameters.h"
-#include "plant/leg_simulation.h"
-#include "plant/trajectory.h"
+#include <legbench/plant/drive_parameters.h>
+#include <legbench/plant/hip_trajectory.h>
+#include <legbench/plant/joint_trajectory.h>
+#include <legbench/plant/leg_parameters.h>
+#include <legbench/plant/leg_simulation.h>
+#include <legbench/plant/trajectory.h>
 
 namespace legbench::config {
 
@@ -111,7 +111,7 @@ struct AcceptanceLimits {
                                                                  kDefaultFollowingErrorMaxRad,
                                                                  kDefaultFollowingErrorMaxRad};
   std::optional<std::array<double, plant::kJointCount>> current_max_A;
-  // The model check (bench/run/model_check.h): reported minus predicted drive torque over the swing,
+  // The model check (bench/report/model_check.h): reported minus predicted drive torque over the swing,
   // its RMS and peak in N m, and its RMS as a fraction of the joint's peak reported torque. Defaults from
   // the emulated bench (acceptance gait, 10 cycles: RMS 0.13 / 0.06 / 0.01 N m, 0.3 / 0.2 / 3.8 % of the
   // peaks; a 30 % heavier shank reads 5 x the knee's). ankle_ie's torques (0.3 N m peak) are a few units

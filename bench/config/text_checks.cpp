@@ -1,4 +1,4 @@
-#include "bench/config/text_checks.h"
+#include <legbench/bench/config/text_checks.h>
 
 #include <cstdint>
 

@@ -1,4 +1,4 @@
-#include "bench/config/yaml_location.h"
+#include <legbench/bench/config/yaml_location.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -13,8 +13,8 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
 
-#include "bench/config/input_file.h"
-#include "bench/config/text_checks.h"
+#include <legbench/bench/config/input_file.h>
+#include <legbench/bench/config/text_checks.h>
 
 namespace legbench::config {
 

@@ -17,7 +17,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "bench/config/config_error.h"
+#include <legbench/bench/config/config_error.h>
 
 namespace legbench::config {
 

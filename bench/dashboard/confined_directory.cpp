@@ -1,6 +1,6 @@
 // Folders walked with openat(2), no symlink followed below the root: see confined_directory.h.
 
-#include "bench/dashboard/confined_directory.h"
+#include <legbench/bench/dashboard/confined_directory.h>
 
 #include <dirent.h>
 #include <fcntl.h>

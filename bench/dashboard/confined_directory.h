@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/dashboard/unique_fd.h"
+#include <legbench/bench/dashboard/unique_fd.h>
 
 namespace legbench::dashboard {
 

@@ -1,7 +1,7 @@
 // DashboardServer over Boost.Beast: see dashboard_server.h. One io_context, run by one thread, owns
 // every session and LiveRuns, so nothing here needs a lock; other threads only post to it.
 
-#include "bench/dashboard/dashboard_server.h"
+#include <legbench/bench/dashboard/dashboard_server.h>
 
 #include <sys/socket.h>
 
@@ -22,16 +22,16 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include "bench/config/data_paths.h"
-#include "bench/dashboard/confined_directory.h"
-#include "bench/dashboard/foxglove_protocol.h"
-#include "bench/dashboard/http_request_parser.h"
-#include "bench/dashboard/live_runs.h"
-#include "bench/dashboard/outgoing_queue.h"
-#include "bench/dashboard/past_runs.h"
-#include "bench/dashboard/request_target.h"
-#include "bench/dashboard/sample_json.h"
-#include "bench/run/text_escaping.h"
+#include <legbench/bench/config/data_paths.h>
+#include <legbench/bench/dashboard/confined_directory.h>
+#include <legbench/bench/dashboard/foxglove_protocol.h>
+#include <legbench/bench/dashboard/http_request_parser.h>
+#include <legbench/bench/dashboard/live_runs.h>
+#include <legbench/bench/dashboard/outgoing_queue.h>
+#include <legbench/bench/dashboard/past_runs.h>
+#include <legbench/bench/dashboard/request_target.h>
+#include <legbench/bench/dashboard/sample_json.h>
+#include <legbench/bench/run/text_escaping.h>
 
 namespace legbench::dashboard {
 

@@ -25,8 +25,8 @@
 #include <memory>
 #include <string>
 
-#include "bench/dashboard/http_limits.h"
-#include "bench/telemetry/dds_recorder.h"
+#include <legbench/bench/dashboard/http_limits.h>
+#include <legbench/bench/telemetry/dds_recorder.h>
 
 namespace legbench::dashboard {
 

@@ -1,6 +1,6 @@
 // DdsFeed: see dds_feed.h.
 
-#include "bench/dashboard/dds_feed.h"
+#include <legbench/bench/dashboard/dds_feed.h>
 
 #include <chrono>
 

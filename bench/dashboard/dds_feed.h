@@ -10,7 +10,7 @@
 #include <functional>
 #include <thread>
 
-#include "bench/telemetry/dds_recorder.h"
+#include <legbench/bench/telemetry/dds_recorder.h>
 
 namespace legbench::dashboard {
 

@@ -1,6 +1,6 @@
 // EnvelopeBucket: see envelope_bucket.h.
 
-#include "bench/dashboard/envelope_bucket.h"
+#include <legbench/bench/dashboard/envelope_bucket.h>
 
 #include <cmath>
 #include <stdexcept>

@@ -1,10 +1,10 @@
 // The Foxglove WebSocket protocol: see foxglove_protocol.h.
 
-#include "bench/dashboard/foxglove_protocol.h"
+#include <legbench/bench/dashboard/foxglove_protocol.h>
 
 #include <nlohmann/json.hpp>
 
-#include "bench/dashboard/sample_json.h"
+#include <legbench/bench/dashboard/sample_json.h>
 
 namespace legbench::dashboard::foxglove {
 

@@ -18,7 +18,7 @@
 #include <variant>
 #include <vector>
 
-#include "bench/telemetry/dds_topics.h"
+#include <legbench/bench/telemetry/dds_topics.h>
 
 namespace legbench::dashboard::foxglove {
 

@@ -1,6 +1,6 @@
 // The request head parser: see http_request_parser.h.
 
-#include "bench/dashboard/http_request_parser.h"
+#include <legbench/bench/dashboard/http_request_parser.h>
 
 #include <algorithm>
 

@@ -19,7 +19,7 @@
 #include <boost/beast/http/status.hpp>
 #include <boost/beast/http/string_body.hpp>
 
-#include "bench/dashboard/http_limits.h"
+#include <legbench/bench/dashboard/http_limits.h>
 
 namespace legbench::dashboard {
 

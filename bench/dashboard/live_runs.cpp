@@ -1,15 +1,15 @@
 // LiveRuns: see live_runs.h.
 
-#include "bench/dashboard/live_runs.h"
+#include <legbench/bench/dashboard/live_runs.h>
 
 #include <algorithm>
 #include <array>
 
-#include "bench/dashboard/past_runs.h"
-#include "bench/dashboard/plot_streams.h"
-#include "bench/run/check_state_json.h"
-#include "bench/run/text_escaping.h"
-#include "bench/dashboard/sample_json.h"
+#include <legbench/bench/dashboard/past_runs.h>
+#include <legbench/bench/dashboard/plot_streams.h>
+#include <legbench/bench/report/check_state_json.h>
+#include <legbench/bench/run/text_escaping.h>
+#include <legbench/bench/dashboard/sample_json.h>
 
 namespace legbench::dashboard {
 

@@ -29,8 +29,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/dashboard/envelope_bucket.h"
-#include "bench/telemetry/dds_recorder.h"
+#include <legbench/bench/dashboard/envelope_bucket.h>
+#include <legbench/bench/telemetry/dds_recorder.h>
 
 namespace legbench::dashboard {
 

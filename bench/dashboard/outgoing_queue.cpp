@@ -1,6 +1,6 @@
 // OutgoingQueue: see outgoing_queue.h.
 
-#include "bench/dashboard/outgoing_queue.h"
+#include <legbench/bench/dashboard/outgoing_queue.h>
 
 #include <algorithm>
 #include <utility>

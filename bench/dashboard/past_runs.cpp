@@ -1,17 +1,17 @@
 // Past runs from their folders: see past_runs.h.
 
-#include "bench/dashboard/past_runs.h"
+#include <legbench/bench/dashboard/past_runs.h>
 
 #include <algorithm>
 #include <sstream>
 #include <vector>
 
-#include "bench/config/config_error.h"
-#include "bench/dashboard/confined_directory.h"
-#include "bench/dashboard/envelope_bucket.h"
-#include "bench/dashboard/plot_streams.h"
-#include "bench/run/check_state_json.h"
-#include "bench/run/samples_table.h"
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/dashboard/confined_directory.h>
+#include <legbench/bench/dashboard/envelope_bucket.h>
+#include <legbench/bench/dashboard/plot_streams.h>
+#include <legbench/bench/report/check_state_json.h>
+#include <legbench/bench/report/samples_table.h>
 
 namespace legbench::dashboard {
 

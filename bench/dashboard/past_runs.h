@@ -1,6 +1,6 @@
 #pragma once
 // Past runs for the dashboard: the run folders the daemon writes (runs/<UTC>-<scenario>/, see
-// bench/run/run_report.h), listed from their summary.json and opened into the same plot streams as
+// bench/report/run_report.h), listed from their summary.json and opened into the same plot streams as
 // the live feed (plot_streams.h), downsampled with the same envelopes.
 
 #include <cstddef>
@@ -14,7 +14,7 @@ namespace legbench::dashboard {
 
 // Every folder of `runs_dir` with a summary.json, newest first (the folder names start with the UTC
 // time): [{folder, run_id, scenario, bench, started_utc, ended_utc, passed, not_judged, stop, lockstep,
-// cycles}] (not_judged: how many checks of the verdict were not judged, bench/run/check_state_json.h).
+// cycles}] (not_judged: how many checks of the verdict were not judged, bench/report/check_state_json.h).
 // A summary.json that cannot be read is listed with "error". No runs_dir: an empty list. Everything
 // is read through ConfinedDirectory (confined_directory.h): a symlinked run folder, or one whose
 // summary.json is a symlink, is not listed, as the file route would not serve it.

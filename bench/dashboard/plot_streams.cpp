@@ -1,6 +1,6 @@
 // The plotted series: see plot_streams.h.
 
-#include "bench/dashboard/plot_streams.h"
+#include <legbench/bench/dashboard/plot_streams.h>
 
 #include <array>
 #include <limits>

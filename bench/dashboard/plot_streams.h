@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/run/samples_table.h"
-#include "bench/telemetry/telemetry_sample.h"
+#include <legbench/bench/report/samples_table.h>
+#include <legbench/bench/telemetry/telemetry_sample.h>
 
 namespace legbench::dashboard {
 

@@ -1,6 +1,6 @@
 // Request targets, subprotocols, tokens: see request_target.h.
 
-#include "bench/dashboard/request_target.h"
+#include <legbench/bench/dashboard/request_target.h>
 
 #include <cstdint>
 

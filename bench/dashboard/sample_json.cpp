@@ -1,6 +1,6 @@
 // Telemetry samples as JSON, and their schemas: see sample_json.h.
 
-#include "bench/dashboard/sample_json.h"
+#include <legbench/bench/dashboard/sample_json.h>
 
 #include <array>
 #include <string_view>

@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/telemetry/dds_recorder.h"
-#include "bench/telemetry/dds_topics.h"
+#include <legbench/bench/telemetry/dds_recorder.h>
+#include <legbench/bench/telemetry/dds_topics.h>
 
 namespace legbench::dashboard {
 

@@ -1,4 +1,4 @@
-#include "bench/run/acceptance.h"
+#include <legbench/bench/run/acceptance.h>
 
 #include <algorithm>
 #include <cmath>

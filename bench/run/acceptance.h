@@ -55,9 +55,9 @@
 #include <string>
 #include <vector>
 
-#include "bench/config/scenario.h"
-#include "bench/telemetry/check_state.h"
-#include "plant/leg_parameters.h"
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/telemetry/check_state.h>
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::bench {
 

@@ -1,4 +1,4 @@
-#include "bench/run/append_file.h"
+#include <legbench/bench/run/append_file.h>
 
 #include <fcntl.h>
 #include <unistd.h>

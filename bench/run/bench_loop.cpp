@@ -1,4 +1,4 @@
-#include "bench/run/bench_loop.h"
+#include <legbench/bench/run/bench_loop.h>
 
 #include <algorithm>
 #include <chrono>
@@ -11,11 +11,11 @@
 
 #include <poll.h>
 
-#include "drivers/cia402/objects.h"
-#include "drivers/hip/hip_bring_up_pdo.h"
-#include "drivers/hip/hip_time_pdo.h"
-#include "plant/hip_offset.h"
-#include "plant/warped_motion.h"
+#include <legbench/drivers/cia402/objects.h>
+#include <legbench/drivers/hip/hip_bring_up_pdo.h>
+#include <legbench/drivers/hip/hip_time_pdo.h>
+#include <legbench/plant/hip_offset.h>
+#include <legbench/plant/warped_motion.h>
 
 namespace legbench::bench {
 
@@ -667,7 +667,7 @@ void BenchLoop::wait_for_boot_ups() {
   }
 }
 
-void BenchLoop::record_cycle(const loop::CycleTiming& timing, double compute_us) {
+void BenchLoop::record_cycle(const timing::CycleTiming& timing, double compute_us) {
   CycleRecord row;
   row.cycle = cycle_index_;
   row.run_time_s = static_cast<double>(cycle_index_) * period_s_;
@@ -778,7 +778,7 @@ LoopOutcome BenchLoop::run() {
   bool running = true;
   std::uint64_t stop_until = 0;
   while (running) {
-    const loop::CycleTiming timing = parts_.clock.wait_next_cycle();
+    const timing::CycleTiming timing = parts_.clock.wait_next_cycle();
     const std::int64_t woke = steady_ns();
     cycle_stats_.record(timing);
     // The run's time is the SYNCs sent, not the clock's period count: the drives advance exactly one

@@ -54,30 +54,30 @@
 #include <string>
 #include <vector>
 
-#include "bench/config/bench_config.h"
-#include "bench/config/scenario.h"
-#include "bench/loop/cycle_stats.h"
-#include "bench/loop/loop_clock.h"
-#include "bench/run/acceptance.h"
-#include "bench/run/drive_probe.h"
-#include "bench/run/bring_up.h"
-#include "bench/run/feedforward_model.h"
-#include "bench/run/host_timed_drives.h"
-#include "bench/run/mode_control.h"
-#include "bench/run/phase_observer.h"
-#include "bench/run/pose_ramp.h"
-#include "bench/run/run_phase.h"
-#include "bench/run/run_recorder.h"
-#include "bench/run/safe_stop.h"
-#include "bench/run/supervisor.h"
-#include "bench/run/temperature_poll.h"
-#include "bench/telemetry/spsc_ring.h"
-#include "bench/telemetry/telemetry_queue.h"
-#include "drivers/can/bus.h"
-#include "drivers/master/canopen_master.h"
-#include "drivers/master/drive_control.h"
-#include "plant/hip_trajectory.h"
-#include "plant/time_warp.h"
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/timing/cycle_stats.h>
+#include <legbench/bench/timing/loop_clock.h>
+#include <legbench/bench/run/acceptance.h>
+#include <legbench/bench/run/drive_probe.h>
+#include <legbench/bench/run/bring_up.h>
+#include <legbench/bench/run/feedforward_model.h>
+#include <legbench/bench/run/host_timed_drives.h>
+#include <legbench/bench/run/mode_control.h>
+#include <legbench/bench/run/phase_observer.h>
+#include <legbench/bench/run/pose_ramp.h>
+#include <legbench/bench/run/run_phase.h>
+#include <legbench/bench/run/run_recorder.h>
+#include <legbench/bench/run/safe_stop.h>
+#include <legbench/bench/run/supervisor.h>
+#include <legbench/bench/run/temperature_poll.h>
+#include <legbench/bench/telemetry/spsc_ring.h>
+#include <legbench/bench/telemetry/telemetry_queue.h>
+#include <legbench/drivers/can/bus.h>
+#include <legbench/drivers/master/canopen_master.h>
+#include <legbench/drivers/master/drive_control.h>
+#include <legbench/plant/hip_trajectory.h>
+#include <legbench/plant/time_warp.h>
 
 namespace legbench::bench {
 
@@ -87,7 +87,7 @@ using ContactFeed = telemetry::SpscRing<telemetry::ContactSample>;
 struct LoopParts {
   master::CanopenMaster& master;
   std::array<master::Cia402Drive*, plant::kJointCount> drives;
-  loop::LoopClock& clock;
+  timing::LoopClock& clock;
   can::Bus& bus;  // the master's: the hip robot's scenario clock goes out on it
   RunRecorder& recorder;
   telemetry::TelemetryQueue* telemetry = nullptr;  // none: no DDS
@@ -140,7 +140,7 @@ class BenchLoop {
   const BringUpPlan& bring_up() const { return bring_up_; }
   // 0..1 over the whole run as planned (connect .. disable).
   double progress() const { return progress_.load(std::memory_order_relaxed); }
-  const loop::CycleStats& cycle_stats() const { return cycle_stats_; }
+  const timing::CycleStats& cycle_stats() const { return cycle_stats_; }
   double period_s() const { return period_s_; }
   // The run's cycles as planned (connect .. disable): known once the drives are enabled; the disable
   // phase takes what the drives take, so while it lasts the plan grows with it (cycle() <= this).
@@ -166,7 +166,7 @@ class BenchLoop {
   bool finish_probe();  // false: a required object is missing (setup_error says which)
   void send_scenario_clock(const plant::WarpSample& warp);
   void send_bring_up(const hip::BringUpSetPoint& set_point);
-  void record_cycle(const loop::CycleTiming& timing, double compute_us);
+  void record_cycle(const timing::CycleTiming& timing, double compute_us);
   void push_telemetry(std::int64_t run_time_ns);
   std::int64_t plant_time_ns(std::int64_t run_time_ns) const;
   void post_event(telemetry::Severity severity, const char* source, std::uint32_t code, std::string_view text) noexcept;
@@ -187,7 +187,7 @@ class BenchLoop {
   BringUpPlan bring_up_;
   SupervisorLimits limits_;
   SafeStop safe_stop_;
-  loop::CycleStats cycle_stats_;
+  timing::CycleStats cycle_stats_;
   TemperaturePoll temperature_poll_;
   std::optional<PoseRamp> ramp_;
   std::optional<DriveProbe> probe_;

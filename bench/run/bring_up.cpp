@@ -1,10 +1,10 @@
-#include "bench/run/bring_up.h"
+#include <legbench/bench/run/bring_up.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "bench/run/min_jerk.h"
-#include "plant/kinematics.h"
+#include <legbench/bench/run/min_jerk.h>
+#include <legbench/plant/kinematics.h>
 
 namespace legbench::bench {
 

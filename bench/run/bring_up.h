@@ -20,11 +20,11 @@
 //
 // A load with nothing to blend (no lift, no weight at t = 0, the belt aside) lasts kTrivialLoad_s.
 
-#include "bench/config/bench_config.h"
-#include "bench/config/scenario.h"
-#include "drivers/hip/hip_bring_up_pdo.h"
-#include "plant/hip_offset.h"
-#include "plant/leg_model.h"
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/drivers/hip/hip_bring_up_pdo.h>
+#include <legbench/plant/hip_offset.h>
+#include <legbench/plant/leg_model.h>
 
 namespace legbench::bench {
 

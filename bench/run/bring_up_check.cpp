@@ -1,11 +1,11 @@
-#include "bench/run/bring_up_check.h"
+#include <legbench/bench/run/bring_up_check.h>
 
 #include <cmath>
 #include <numbers>
 #include <string>
 
-#include "bench/config/config_error.h"
-#include "plant/number_text.h"
+#include <legbench/bench/config/config_error.h>
+#include <legbench/plant/number_text.h>
 
 namespace legbench::bench {
 

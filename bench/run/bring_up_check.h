@@ -8,9 +8,9 @@
 //   - a belt faster than the bench's (contact.treadmill_speed_mps > bring_up.treadmill_speed_max_mps).
 // A scenario made in code has no locations: the error then names the file only.
 
-#include "bench/config/bench_config.h"
-#include "bench/config/scenario.h"
-#include "bench/run/bring_up.h"
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/run/bring_up.h>
 
 namespace legbench::bench {
 

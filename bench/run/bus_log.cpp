@@ -1,4 +1,4 @@
-#include "bench/run/bus_log.h"
+#include <legbench/bench/run/bus_log.h>
 
 #include <poll.h>
 
@@ -8,7 +8,7 @@
 #include <span>
 #include <stdexcept>
 
-#include "drivers/can/candump_log.h"
+#include <legbench/drivers/can/candump_log.h>
 
 namespace legbench::bench {
 

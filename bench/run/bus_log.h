@@ -15,9 +15,9 @@
 #include <string>
 #include <thread>
 
-#include "bench/run/append_file.h"
-#include "bench/run/recording_health.h"
-#include "drivers/can/bus.h"
+#include <legbench/bench/run/append_file.h>
+#include <legbench/bench/run/recording_health.h>
+#include <legbench/drivers/can/bus.h>
 
 namespace legbench::bench {
 

@@ -1,4 +1,4 @@
-#include "bench/run/drive_probe.h"
+#include <legbench/bench/run/drive_probe.h>
 
 #include <cstdio>
 

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "bench/run/drive_profile.h"
-#include "drivers/canopen/sdo_abort.h"
-#include "drivers/master/canopen_master.h"
-#include "plant/leg_parameters.h"
+#include <legbench/bench/run/drive_profile.h>
+#include <legbench/drivers/canopen/sdo_abort.h>
+#include <legbench/drivers/master/canopen_master.h>
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::bench {
 

@@ -1,9 +1,9 @@
-#include "bench/run/drive_profile.h"
+#include <legbench/bench/run/drive_profile.h>
 
 #include <algorithm>
 #include <array>
 
-#include "drivers/cia402/objects.h"
+#include <legbench/drivers/cia402/objects.h>
 
 namespace legbench::bench {
 

@@ -17,10 +17,10 @@
 #include <string_view>
 #include <vector>
 
-#include "bench/config/bench_config.h"
-#include "drivers/canopen/object_dictionary.h"
-#include "drivers/cia402/modes.h"
-#include "drivers/master/cyclic_pdos.h"
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/drivers/canopen/object_dictionary.h>
+#include <legbench/drivers/cia402/modes.h>
+#include <legbench/drivers/master/cyclic_pdos.h>
 
 namespace legbench::bench {
 

@@ -1,14 +1,14 @@
-#include "bench/run/drive_setup.h"
+#include <legbench/bench/run/drive_setup.h>
 
 #include <chrono>
 #include <cstdint>
 
-#include "bench/run/drive_profile.h"
-#include "bench/run/mode_control.h"
-#include "bench/run/supervisor.h"
-#include "drivers/cia402/drive_units.h"
-#include "drivers/master/cyclic_pdos.h"
-#include "plant/drive_parameters.h"
+#include <legbench/bench/run/drive_profile.h>
+#include <legbench/bench/run/mode_control.h>
+#include <legbench/bench/run/supervisor.h>
+#include <legbench/drivers/cia402/drive_units.h>
+#include <legbench/drivers/master/cyclic_pdos.h>
+#include <legbench/plant/drive_parameters.h>
 
 namespace legbench::bench {
 

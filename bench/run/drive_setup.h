@@ -4,10 +4,10 @@
 // control block) with the RPDO1 mapping of that mode, units, limits. Shared by the daemon and the tests
 // that run the loop in-process, so that both bring the drives up alike.
 
-#include "bench/config/bench_config.h"
-#include "bench/config/scenario.h"
-#include "drivers/master/canopen_master.h"
-#include "drivers/master/drive_control.h"
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/drivers/master/canopen_master.h>
+#include <legbench/drivers/master/drive_control.h>
 
 namespace legbench::bench {
 

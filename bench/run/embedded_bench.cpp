@@ -1,4 +1,4 @@
-#include "bench/run/embedded_bench.h"
+#include <legbench/bench/run/embedded_bench.h>
 
 #include <signal.h>
 #include <unistd.h>

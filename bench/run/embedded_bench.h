@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
-#include "bench/config/bench_config.h"
-#include "bench/config/scenario.h"
-#include "bench/run/bench_loop.h"
-#include "bench/run/emulated_bench.h"
-#include "bench/run/host_timed_drives.h"
-#include "drivers/can/virtual_hub.h"
-#include "drivers/emulator/fault_spec.h"
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/run/bench_loop.h>
+#include <legbench/bench/run/emulated_bench.h>
+#include <legbench/bench/run/host_timed_drives.h>
+#include <legbench/drivers/can/virtual_hub.h>
+#include <legbench/drivers/emulator/fault_spec.h>
 
 namespace legbench::bench {
 

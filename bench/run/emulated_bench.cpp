@@ -1,13 +1,13 @@
-#include "bench/run/emulated_bench.h"
+#include <legbench/bench/run/emulated_bench.h>
 
 #include <chrono>
 #include <optional>
 #include <utility>
 
-#include "drivers/can/bus_url.h"
-#include "drivers/canopen/emcy.h"
-#include "bench/run/bring_up.h"
-#include "plant/hip_trajectory.h"
+#include <legbench/drivers/can/bus_url.h>
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/bench/run/bring_up.h>
+#include <legbench/plant/hip_trajectory.h>
 
 namespace legbench::bench {
 

@@ -16,15 +16,15 @@
 #include <string_view>
 #include <vector>
 
-#include "bench/config/bench_config.h"
-#include "bench/config/scenario.h"
-#include "bench/run/bench_loop.h"
-#include "drivers/can/bus.h"
-#include "drivers/emulator/drive_emulator.h"
-#include "drivers/emulator/emulator_runner.h"
-#include "drivers/emulator/fault_spec.h"
-#include "plant/hip_motion.h"
-#include "plant/warped_motion.h"
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/run/bench_loop.h>
+#include <legbench/drivers/can/bus.h>
+#include <legbench/drivers/emulator/drive_emulator.h>
+#include <legbench/drivers/emulator/emulator_runner.h>
+#include <legbench/drivers/emulator/fault_spec.h>
+#include <legbench/plant/hip_motion.h>
+#include <legbench/plant/warped_motion.h>
 
 namespace legbench::bench {
 

@@ -1,11 +1,11 @@
-#include "bench/run/events_log.h"
+#include <legbench/bench/run/events_log.h>
 
 #include <charconv>
 #include <cstdio>
 #include <fstream>
 
-#include "bench/config/config_error.h"
-#include "drivers/master/master_event.h"
+#include <legbench/bench/config/config_error.h>
+#include <legbench/drivers/master/master_event.h>
 
 namespace legbench::bench {
 

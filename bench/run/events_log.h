@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "bench/telemetry/telemetry_sample.h"
+#include <legbench/bench/telemetry/telemetry_sample.h>
 
 namespace legbench::bench {
 

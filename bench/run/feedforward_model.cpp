@@ -1,6 +1,6 @@
-#include "bench/run/feedforward_model.h"
+#include <legbench/bench/run/feedforward_model.h>
 
-#include "plant/newton_euler.h"
+#include <legbench/plant/newton_euler.h>
 
 namespace legbench::bench {
 

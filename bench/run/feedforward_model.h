@@ -18,10 +18,10 @@
 // Contact forces are not in the feed-forward: the daemon does not know them on a real bench.
 // No allocation; noexcept after construction.
 
-#include "plant/drive_parameters.h"
-#include "plant/hip_motion.h"
-#include "plant/joint_trajectory.h"
-#include "plant/leg_model.h"
+#include <legbench/plant/drive_parameters.h>
+#include <legbench/plant/hip_motion.h>
+#include <legbench/plant/joint_trajectory.h>
+#include <legbench/plant/leg_model.h>
 
 namespace legbench::bench {
 

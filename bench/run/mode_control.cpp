@@ -1,4 +1,4 @@
-#include "bench/run/mode_control.h"
+#include <legbench/bench/run/mode_control.h>
 
 #include <algorithm>
 #include <cmath>

@@ -27,11 +27,11 @@
 #include <array>
 #include <cstdint>
 
-#include "bench/config/scenario.h"
-#include "bench/run/feedforward_model.h"
-#include "drivers/cia402/modes.h"
-#include "plant/drive_parameters.h"
-#include "plant/joint_trajectory.h"
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/run/feedforward_model.h>
+#include <legbench/drivers/cia402/modes.h>
+#include <legbench/plant/drive_parameters.h>
+#include <legbench/plant/joint_trajectory.h>
 
 namespace legbench::bench {
 

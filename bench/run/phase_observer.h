@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "bench/run/run_phase.h"
+#include <legbench/bench/run/run_phase.h>
 
 namespace legbench::bench {
 

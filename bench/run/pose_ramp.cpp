@@ -1,11 +1,11 @@
-#include "bench/run/pose_ramp.h"
+#include <legbench/bench/run/pose_ramp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "plant/number_text.h"
+#include <legbench/plant/number_text.h>
 
 namespace legbench::bench {
 

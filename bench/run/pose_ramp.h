@@ -7,8 +7,8 @@
 
 #include <array>
 
-#include "plant/joint_trajectory.h"
-#include "plant/leg_parameters.h"
+#include <legbench/plant/joint_trajectory.h>
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::bench {
 

@@ -1,4 +1,4 @@
-#include "bench/run/recording_health.h"
+#include <legbench/bench/run/recording_health.h>
 
 #include <algorithm>
 

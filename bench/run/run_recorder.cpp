@@ -1,4 +1,4 @@
-#include "bench/run/run_recorder.h"
+#include <legbench/bench/run/run_recorder.h>
 
 #include <chrono>
 #include <cstdio>

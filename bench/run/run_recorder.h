@@ -22,12 +22,12 @@
 #include <string>
 #include <thread>
 
-#include "bench/run/append_file.h"
-#include "bench/run/recording_health.h"
-#include "bench/run/run_phase.h"
-#include "bench/telemetry/spsc_ring.h"
-#include "bench/telemetry/telemetry_sample.h"
-#include "plant/leg_parameters.h"
+#include <legbench/bench/run/append_file.h>
+#include <legbench/bench/run/recording_health.h>
+#include <legbench/bench/run/run_phase.h>
+#include <legbench/bench/telemetry/spsc_ring.h>
+#include <legbench/bench/telemetry/telemetry_sample.h>
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::bench {
 

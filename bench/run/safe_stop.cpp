@@ -1,4 +1,4 @@
-#include "bench/run/safe_stop.h"
+#include <legbench/bench/run/safe_stop.h>
 
 namespace legbench::bench {
 

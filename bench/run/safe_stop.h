@@ -12,8 +12,8 @@
 
 #include <cstdint>
 
-#include "bench/run/supervisor.h"
-#include "drivers/cia402/controlword.h"
+#include <legbench/bench/run/supervisor.h>
+#include <legbench/drivers/cia402/controlword.h>
 
 namespace legbench::bench {
 

@@ -1,15 +1,15 @@
-#include "bench/run/supervisor.h"
+#include <legbench/bench/run/supervisor.h>
 
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 
-#include "bench/config/scenario.h"
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/emcy.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/cia402/state_machine.h"
-#include "plant/number_text.h"
+#include <legbench/bench/config/scenario.h>
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/cia402/state_machine.h>
+#include <legbench/plant/number_text.h>
 
 namespace legbench::bench {
 

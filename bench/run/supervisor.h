@@ -35,7 +35,7 @@
 #include <string>
 #include <string_view>
 
-#include "plant/leg_parameters.h"
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::bench {
 

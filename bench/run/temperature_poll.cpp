@@ -1,12 +1,12 @@
-#include "bench/run/temperature_poll.h"
+#include <legbench/bench/run/temperature_poll.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "drivers/canopen/object_dictionary.h"
-#include "drivers/cia402/objects.h"
+#include <legbench/drivers/canopen/object_dictionary.h>
+#include <legbench/drivers/cia402/objects.h>
 
 namespace legbench::bench {
 

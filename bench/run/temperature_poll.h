@@ -23,9 +23,9 @@
 #include <array>
 #include <cstdint>
 
-#include "drivers/canopen/cob_id.h"
-#include "drivers/master/canopen_master.h"
-#include "plant/leg_parameters.h"
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/master/canopen_master.h>
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::bench {
 

@@ -1,4 +1,4 @@
-#include "bench/run/text_escaping.h"
+#include <legbench/bench/run/text_escaping.h>
 
 #include <nlohmann/json.hpp>
 

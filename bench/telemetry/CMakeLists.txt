@@ -4,7 +4,7 @@ find_package(CycloneDDS REQUIRED)
 file(GLOB legbench_telemetry_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 
 add_library(legbench_telemetry STATIC ${legbench_telemetry_sources})
-target_include_directories(legbench_telemetry PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(legbench_telemetry PUBLIC $<BUILD_INTERFACE:${LEGBENCH_INCLUDE_ROOT}>)
 target_link_libraries(legbench_telemetry PUBLIC Threads::Threads PRIVATE legbench_idl CycloneDDS::ddsc
                       legbench_warnings)
 

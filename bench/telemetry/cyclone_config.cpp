@@ -1,8 +1,8 @@
 // ensure_cyclone_config: see cyclone_config.h.
 
-#include "bench/telemetry/cyclone_config.h"
+#include <legbench/bench/telemetry/cyclone_config.h>
 
-#include "bench/config/data_paths.h"
+#include <legbench/bench/config/data_paths.h>
 
 #include <cstdlib>
 #include <mutex>

@@ -1,6 +1,6 @@
 // C++ samples <-> IDL C structs: see dds_conversion.h.
 
-#include "bench/telemetry/dds_conversion.h"
+#include <legbench/bench/telemetry/dds_conversion.h>
 
 #include <algorithm>
 

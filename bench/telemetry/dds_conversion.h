@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "bench/telemetry/telemetry_sample.h"
+#include <legbench/bench/telemetry/telemetry_sample.h>
 #include "legbench.h"
 
 namespace legbench::telemetry {

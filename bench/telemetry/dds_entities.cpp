@@ -1,6 +1,6 @@
 // The shared Cyclone pieces: see dds_entities.h and, for the QoS, dds_topics.h.
 
-#include "bench/telemetry/dds_entities.h"
+#include <legbench/bench/telemetry/dds_entities.h>
 
 #include <memory>
 

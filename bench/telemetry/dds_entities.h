@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "bench/telemetry/dds_topics.h"
+#include <legbench/bench/telemetry/dds_topics.h>
 
 namespace legbench::telemetry {
 

@@ -1,6 +1,6 @@
 // DdsPublisher: see dds_publisher.h; the QoS are dds_topics.h's.
 
-#include "bench/telemetry/dds_publisher.h"
+#include <legbench/bench/telemetry/dds_publisher.h>
 
 #include <algorithm>
 #include <memory>
@@ -8,9 +8,9 @@
 #include <type_traits>
 #include <variant>
 
-#include "bench/telemetry/cyclone_config.h"
-#include "bench/telemetry/dds_conversion.h"
-#include "bench/telemetry/dds_entities.h"
+#include <legbench/bench/telemetry/cyclone_config.h>
+#include <legbench/bench/telemetry/dds_conversion.h>
+#include <legbench/bench/telemetry/dds_entities.h>
 
 namespace legbench::telemetry {
 namespace {

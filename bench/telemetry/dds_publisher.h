@@ -26,8 +26,8 @@
 #include <string>
 #include <thread>
 
-#include "bench/telemetry/dds_topics.h"
-#include "bench/telemetry/telemetry_queue.h"
+#include <legbench/bench/telemetry/dds_topics.h>
+#include <legbench/bench/telemetry/telemetry_queue.h>
 
 namespace legbench::telemetry {
 

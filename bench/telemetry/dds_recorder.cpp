@@ -1,14 +1,14 @@
 // DdsRecorder: see dds_recorder.h; the QoS are dds_topics.h's.
 
-#include "bench/telemetry/dds_recorder.h"
+#include <legbench/bench/telemetry/dds_recorder.h>
 
 #include <array>
 #include <string_view>
 #include <utility>
 
-#include "bench/telemetry/cyclone_config.h"
-#include "bench/telemetry/dds_conversion.h"
-#include "bench/telemetry/dds_entities.h"
+#include <legbench/bench/telemetry/cyclone_config.h>
+#include <legbench/bench/telemetry/dds_conversion.h>
+#include <legbench/bench/telemetry/dds_entities.h>
 
 namespace legbench::telemetry {
 namespace {

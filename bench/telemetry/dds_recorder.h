@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/telemetry/dds_topics.h"
-#include "bench/telemetry/telemetry_sample.h"
+#include <legbench/bench/telemetry/dds_topics.h>
+#include <legbench/bench/telemetry/telemetry_sample.h>
 
 namespace legbench::telemetry {
 

@@ -1,6 +1,6 @@
 // TelemetryQueue: see telemetry_queue.h.
 
-#include "bench/telemetry/telemetry_queue.h"
+#include <legbench/bench/telemetry/telemetry_queue.h>
 
 #include <thread>
 

@@ -16,8 +16,8 @@
 #include <cstdint>
 #include <mutex>
 
-#include "bench/telemetry/spsc_ring.h"
-#include "bench/telemetry/telemetry_sample.h"
+#include <legbench/bench/telemetry/spsc_ring.h>
+#include <legbench/bench/telemetry/telemetry_sample.h>
 
 namespace legbench::telemetry {
 

@@ -19,7 +19,7 @@
 #include <string_view>
 #include <variant>
 
-#include "bench/telemetry/check_state.h"
+#include <legbench/bench/telemetry/check_state.h>
 
 namespace legbench::telemetry {
 

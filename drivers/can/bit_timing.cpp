@@ -1,4 +1,4 @@
-#include "drivers/can/bit_timing.h"
+#include <legbench/drivers/can/bit_timing.h>
 
 namespace legbench::can {
 

@@ -33,7 +33,7 @@
 #include <chrono>
 #include <cstdint>
 
-#include "drivers/can/can_frame.h"
+#include <legbench/drivers/can/can_frame.h>
 
 namespace legbench::can {
 

@@ -1,4 +1,4 @@
-#include "drivers/can/bus.h"
+#include <legbench/drivers/can/bus.h>
 
 namespace legbench::can {
 

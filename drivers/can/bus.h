@@ -20,9 +20,9 @@
 #include <span>
 #include <string_view>
 
-#include "drivers/can/can_filter.h"
-#include "drivers/can/can_frame.h"
-#include "drivers/can/error_state.h"
+#include <legbench/drivers/can/can_filter.h>
+#include <legbench/drivers/can/can_frame.h>
+#include <legbench/drivers/can/error_state.h>
 
 namespace legbench::can {
 

@@ -1,4 +1,4 @@
-#include "drivers/can/bus_error.h"
+#include <legbench/drivers/can/bus_error.h>
 
 #include <cstring>
 

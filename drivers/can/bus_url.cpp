@@ -1,10 +1,10 @@
-#include "drivers/can/bus_url.h"
+#include <legbench/drivers/can/bus_url.h>
 
 #include <string>
 
-#include "drivers/can/bus_error.h"
-#include "drivers/can/socketcan_bus.h"
-#include "drivers/can/virtual_bus.h"
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/socketcan_bus.h>
+#include <legbench/drivers/can/virtual_bus.h>
 
 namespace legbench::can {
 

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string_view>
 
-#include "drivers/can/bus.h"
+#include <legbench/drivers/can/bus.h>
 
 namespace legbench::can {
 

@@ -1,4 +1,4 @@
-#include "drivers/can/can_error.h"
+#include <legbench/drivers/can/can_error.h>
 
 #include <algorithm>
 #include <cctype>

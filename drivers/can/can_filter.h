@@ -9,7 +9,7 @@
 
 #include <cstdint>
 
-#include "drivers/can/can_frame.h"
+#include <legbench/drivers/can/can_frame.h>
 
 namespace legbench::can {
 

@@ -1,4 +1,4 @@
-#include "drivers/can/can_frame.h"
+#include <legbench/drivers/can/can_frame.h>
 
 #include <algorithm>
 #include <cstdio>

@@ -23,7 +23,7 @@
 #include <span>
 #include <stdexcept>
 
-#include "drivers/can/can_error.h"
+#include <legbench/drivers/can/can_error.h>
 
 namespace legbench::can {
 

@@ -1,4 +1,4 @@
-#include "drivers/can/candump_log.h"
+#include <legbench/drivers/can/candump_log.h>
 
 #include <algorithm>
 #include <array>

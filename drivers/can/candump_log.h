@@ -24,7 +24,7 @@
 #include <string_view>
 #include <vector>
 
-#include "drivers/can/can_frame.h"
+#include <legbench/drivers/can/can_frame.h>
 
 namespace legbench::can {
 

@@ -1,4 +1,4 @@
-#include "drivers/can/error_state.h"
+#include <legbench/drivers/can/error_state.h>
 
 #include <algorithm>
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "drivers/can/can_frame.h"
+#include <legbench/drivers/can/can_frame.h>
 
 namespace legbench::can {
 

@@ -1,4 +1,4 @@
-#include "drivers/can/hub_command.h"
+#include <legbench/drivers/can/hub_command.h>
 
 #include <array>
 #include <charconv>

@@ -56,7 +56,7 @@
 #include <string_view>
 #include <variant>
 
-#include "drivers/can/can_frame.h"
+#include <legbench/drivers/can/can_frame.h>
 
 namespace legbench::can {
 

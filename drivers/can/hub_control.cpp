@@ -1,4 +1,4 @@
-#include "drivers/can/hub_control.h"
+#include <legbench/drivers/can/hub_control.h>
 
 #include <poll.h>
 #include <sys/socket.h>
@@ -6,9 +6,9 @@
 #include <array>
 #include <cerrno>
 
-#include "drivers/can/bus_error.h"
-#include "drivers/can/readiness_wait.h"
-#include "drivers/can/unix_seqpacket.h"
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/readiness_wait.h>
+#include <legbench/drivers/can/unix_seqpacket.h>
 
 namespace legbench::can {
 

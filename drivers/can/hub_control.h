@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "drivers/can/file_descriptor.h"
+#include <legbench/drivers/can/file_descriptor.h>
 
 namespace legbench::can {
 

@@ -1,4 +1,4 @@
-#include "drivers/can/hub_faults.h"
+#include <legbench/drivers/can/hub_faults.h>
 
 #include <string>
 

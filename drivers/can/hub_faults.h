@@ -9,8 +9,8 @@
 #include <optional>
 #include <vector>
 
-#include "drivers/can/can_frame.h"
-#include "drivers/can/hub_command.h"
+#include <legbench/drivers/can/can_frame.h>
+#include <legbench/drivers/can/hub_command.h>
 
 namespace legbench::can {
 

@@ -1,4 +1,4 @@
-#include "drivers/can/hub_stats.h"
+#include <legbench/drivers/can/hub_stats.h>
 
 #include <algorithm>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "drivers/can/readiness_wait.h"
+#include <legbench/drivers/can/readiness_wait.h>
 
 #include <poll.h>
 

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <optional>
 
-#include "drivers/can/bus.h"
+#include <legbench/drivers/can/bus.h>
 
 namespace legbench::can {
 

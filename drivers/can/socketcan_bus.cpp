@@ -1,4 +1,4 @@
-#include "drivers/can/socketcan_bus.h"
+#include <legbench/drivers/can/socketcan_bus.h>
 
 #include <linux/can/raw.h>
 #include <net/if_arp.h>
@@ -12,8 +12,8 @@
 #include <optional>
 #include <vector>
 
-#include "drivers/can/bus_error.h"
-#include "drivers/can/readiness_wait.h"
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/readiness_wait.h>
 
 namespace legbench::can {
 

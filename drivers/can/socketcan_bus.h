@@ -17,8 +17,8 @@
 #include <cstdint>
 #include <string>
 
-#include "drivers/can/bus.h"
-#include "drivers/can/file_descriptor.h"
+#include <legbench/drivers/can/bus.h>
+#include <legbench/drivers/can/file_descriptor.h>
 
 namespace legbench::can {
 

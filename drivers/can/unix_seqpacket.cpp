@@ -1,4 +1,4 @@
-#include "drivers/can/unix_seqpacket.h"
+#include <legbench/drivers/can/unix_seqpacket.h>
 
 #include <fcntl.h>
 #include <sys/socket.h>
@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "drivers/can/bus_error.h"
+#include <legbench/drivers/can/bus_error.h>
 
 namespace legbench::can {
 

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "drivers/can/file_descriptor.h"
+#include <legbench/drivers/can/file_descriptor.h>
 
 namespace legbench::can {
 

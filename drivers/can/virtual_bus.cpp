@@ -1,4 +1,4 @@
-#include "drivers/can/virtual_bus.h"
+#include <legbench/drivers/can/virtual_bus.h>
 
 #include <sys/socket.h>
 
@@ -7,9 +7,9 @@
 #include <ctime>
 #include <optional>
 
-#include "drivers/can/bus_error.h"
-#include "drivers/can/readiness_wait.h"
-#include "drivers/can/unix_seqpacket.h"
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/readiness_wait.h>
+#include <legbench/drivers/can/unix_seqpacket.h>
 
 namespace legbench::can {
 

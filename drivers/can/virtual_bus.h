@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "drivers/can/bus.h"
-#include "drivers/can/file_descriptor.h"
+#include <legbench/drivers/can/bus.h>
+#include <legbench/drivers/can/file_descriptor.h>
 
 namespace legbench::can {
 

@@ -1,4 +1,4 @@
-#include "drivers/can/virtual_hub.h"
+#include <legbench/drivers/can/virtual_hub.h>
 
 #include <pthread.h>
 #include <sched.h>
@@ -16,13 +16,13 @@
 #include <variant>
 #include <vector>
 
-#include "drivers/can/bus_error.h"
-#include "drivers/can/file_descriptor.h"
-#include "drivers/can/fixed_ring.h"
-#include "drivers/can/hub_command.h"
-#include "drivers/can/hub_control.h"
-#include "drivers/can/hub_faults.h"
-#include "drivers/can/unix_seqpacket.h"
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/file_descriptor.h>
+#include <legbench/drivers/can/fixed_ring.h>
+#include <legbench/drivers/can/hub_command.h>
+#include <legbench/drivers/can/hub_control.h>
+#include <legbench/drivers/can/hub_faults.h>
+#include <legbench/drivers/can/unix_seqpacket.h>
 
 namespace legbench::can {
 

@@ -47,8 +47,8 @@
 #include <string_view>
 #include <thread>
 
-#include "drivers/can/bit_timing.h"
-#include "drivers/can/hub_stats.h"
+#include <legbench/drivers/can/bit_timing.h>
+#include <legbench/drivers/can/hub_stats.h>
 
 namespace legbench::can {
 

@@ -1,4 +1,4 @@
-#include "drivers/canopen/bus_load.h"
+#include <legbench/drivers/canopen/bus_load.h>
 
 #include <algorithm>
 #include <array>
@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "drivers/can/bit_timing.h"
-#include "drivers/canopen/emcy.h"
+#include <legbench/drivers/can/bit_timing.h>
+#include <legbench/drivers/canopen/emcy.h>
 
 namespace legbench::canopen {
 

@@ -45,9 +45,9 @@
 #include <variant>
 #include <vector>
 
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/pdo.h"
-#include "drivers/canopen/sync.h"
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/pdo.h>
+#include <legbench/drivers/canopen/sync.h>
 
 namespace legbench::canopen {
 

@@ -1,4 +1,4 @@
-#include "drivers/canopen/cob_id.h"
+#include <legbench/drivers/canopen/cob_id.h>
 
 #include <array>
 #include <ostream>

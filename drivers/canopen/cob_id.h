@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "drivers/can/can_frame.h"
+#include <legbench/drivers/can/can_frame.h>
 
 namespace legbench::canopen {
 

@@ -1,4 +1,4 @@
-#include "drivers/canopen/decode_error.h"
+#include <legbench/drivers/canopen/decode_error.h>
 
 #include <ostream>
 

@@ -1,9 +1,9 @@
-#include "drivers/canopen/emcy.h"
+#include <legbench/drivers/canopen/emcy.h>
 
 #include <cstdio>
 #include <utility>
 
-#include "drivers/canopen/object_dictionary.h"
+#include <legbench/drivers/canopen/object_dictionary.h>
 
 namespace legbench::canopen {
 

@@ -1,4 +1,4 @@
-#include "drivers/canopen/heartbeat.h"
+#include <legbench/drivers/canopen/heartbeat.h>
 
 #include <algorithm>
 #include <ostream>

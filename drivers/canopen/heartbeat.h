@@ -17,7 +17,7 @@
 #include <optional>
 #include <string_view>
 
-#include "drivers/canopen/nmt.h"
+#include <legbench/drivers/canopen/nmt.h>
 
 namespace legbench::canopen {
 

@@ -1,4 +1,4 @@
-#include "drivers/canopen/nmt.h"
+#include <legbench/drivers/canopen/nmt.h>
 
 #include <array>
 #include <ostream>

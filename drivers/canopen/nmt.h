@@ -13,9 +13,9 @@
 #include <optional>
 #include <string_view>
 
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/decode_error.h"
-#include "drivers/canopen/result.h"
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/decode_error.h>
+#include <legbench/drivers/canopen/result.h>
 
 namespace legbench::canopen {
 

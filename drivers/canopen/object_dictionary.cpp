@@ -1,4 +1,4 @@
-#include "drivers/canopen/object_dictionary.h"
+#include <legbench/drivers/canopen/object_dictionary.h>
 
 #include <cstdio>
 #include <ostream>

@@ -12,8 +12,8 @@
 #include <string>
 #include <type_traits>
 
-#include "drivers/canopen/decode_error.h"
-#include "drivers/canopen/result.h"
+#include <legbench/drivers/canopen/decode_error.h>
+#include <legbench/drivers/canopen/result.h>
 
 namespace legbench::canopen {
 

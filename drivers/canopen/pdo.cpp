@@ -1,4 +1,4 @@
-#include "drivers/canopen/pdo.h"
+#include <legbench/drivers/canopen/pdo.h>
 
 #include <cstdio>
 #include <ostream>

@@ -23,10 +23,10 @@
 #include <string>
 #include <vector>
 
-#include "drivers/canopen/bounded_bytes.h"
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/object_dictionary.h"
-#include "drivers/canopen/result.h"
+#include <legbench/drivers/canopen/bounded_bytes.h>
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/object_dictionary.h>
+#include <legbench/drivers/canopen/result.h>
 
 namespace legbench::canopen {
 

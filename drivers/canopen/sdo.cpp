@@ -1,4 +1,4 @@
-#include "drivers/canopen/sdo.h"
+#include <legbench/drivers/canopen/sdo.h>
 
 #include <stdexcept>
 

@@ -28,12 +28,12 @@
 #include <span>
 #include <variant>
 
-#include "drivers/canopen/bounded_bytes.h"
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/decode_error.h"
-#include "drivers/canopen/object_dictionary.h"
-#include "drivers/canopen/result.h"
-#include "drivers/canopen/sdo_abort.h"
+#include <legbench/drivers/canopen/bounded_bytes.h>
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/decode_error.h>
+#include <legbench/drivers/canopen/object_dictionary.h>
+#include <legbench/drivers/canopen/result.h>
+#include <legbench/drivers/canopen/sdo_abort.h>
 
 namespace legbench::canopen {
 

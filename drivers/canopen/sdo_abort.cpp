@@ -1,4 +1,4 @@
-#include "drivers/canopen/sdo_abort.h"
+#include <legbench/drivers/canopen/sdo_abort.h>
 
 #include <cstdio>
 #include <ostream>

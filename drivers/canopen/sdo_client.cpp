@@ -1,4 +1,4 @@
-#include "drivers/canopen/sdo_client.h"
+#include <legbench/drivers/canopen/sdo_client.h>
 
 #include <algorithm>
 #include <limits>

@@ -25,11 +25,11 @@
 #include <variant>
 #include <vector>
 
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/object_dictionary.h"
-#include "drivers/canopen/result.h"
-#include "drivers/canopen/sdo.h"
-#include "drivers/canopen/sdo_abort.h"
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/object_dictionary.h>
+#include <legbench/drivers/canopen/result.h>
+#include <legbench/drivers/canopen/sdo.h>
+#include <legbench/drivers/canopen/sdo_abort.h>
 
 namespace legbench::canopen {
 

@@ -1,4 +1,4 @@
-#include "drivers/canopen/sdo_server.h"
+#include <legbench/drivers/canopen/sdo_server.h>
 
 #include <algorithm>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "drivers/canopen/sync.h"
+#include <legbench/drivers/canopen/sync.h>
 
 #include <stdexcept>
 #include <string>

@@ -1,4 +1,4 @@
-#include "drivers/cia402/controlword.h"
+#include <legbench/drivers/cia402/controlword.h>
 
 #include <ostream>
 

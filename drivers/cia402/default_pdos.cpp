@@ -1,4 +1,4 @@
-#include "drivers/cia402/default_pdos.h"
+#include <legbench/drivers/cia402/default_pdos.h>
 
 namespace legbench::cia402::default_pdos {
 

@@ -17,11 +17,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "drivers/canopen/bus_load.h"
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/object_dictionary.h"
-#include "drivers/canopen/pdo.h"
-#include "drivers/cia402/objects.h"
+#include <legbench/drivers/canopen/bus_load.h>
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/object_dictionary.h>
+#include <legbench/drivers/canopen/pdo.h>
+#include <legbench/drivers/cia402/objects.h>
 
 namespace legbench::cia402 {
 

@@ -1,4 +1,4 @@
-#include "drivers/cia402/drive_units.h"
+#include <legbench/drivers/cia402/drive_units.h>
 
 #include <cmath>
 #include <ostream>

@@ -36,7 +36,7 @@
 #include <numbers>
 #include <string_view>
 
-#include "plant/drive_parameters.h"
+#include <legbench/plant/drive_parameters.h>
 
 namespace legbench::cia402 {
 

@@ -17,9 +17,9 @@
 
 #include <cstdint>
 
-#include "drivers/cia402/controlword.h"
-#include "drivers/cia402/drive_units.h"
-#include "drivers/cia402/statusword.h"
+#include <legbench/drivers/cia402/controlword.h>
+#include <legbench/drivers/cia402/drive_units.h>
+#include <legbench/drivers/cia402/statusword.h>
 
 namespace legbench::cia402 {
 

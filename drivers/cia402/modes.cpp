@@ -1,4 +1,4 @@
-#include "drivers/cia402/modes.h"
+#include <legbench/drivers/cia402/modes.h>
 
 #include <ostream>
 

@@ -11,7 +11,7 @@
 #include <span>
 #include <string_view>
 
-#include "drivers/cia402/objects.h"
+#include <legbench/drivers/cia402/objects.h>
 
 namespace legbench::cia402 {
 

@@ -17,7 +17,7 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "drivers/canopen/object_dictionary.h"
+#include <legbench/drivers/canopen/object_dictionary.h>
 
 namespace legbench::cia402 {
 

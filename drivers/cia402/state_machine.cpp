@@ -1,4 +1,4 @@
-#include "drivers/cia402/state_machine.h"
+#include <legbench/drivers/cia402/state_machine.h>
 
 #include <ostream>
 

@@ -36,8 +36,8 @@
 #include <optional>
 #include <string_view>
 
-#include "drivers/cia402/controlword.h"
-#include "drivers/cia402/statusword.h"
+#include <legbench/drivers/cia402/controlword.h>
+#include <legbench/drivers/cia402/statusword.h>
 
 namespace legbench::cia402 {
 

@@ -6,6 +6,6 @@ if(NOT legbench_emulator_sources)
   return()
 endif()
 add_library(legbench_emulator STATIC ${legbench_emulator_sources})
-target_include_directories(legbench_emulator PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(legbench_emulator PUBLIC $<BUILD_INTERFACE:${LEGBENCH_INCLUDE_ROOT}>)
 target_link_libraries(legbench_emulator PUBLIC legbench_cia402 legbench_canopen legbench_can legbench_hip legbench_plant Threads::Threads
                       PRIVATE legbench_warnings)

@@ -1,4 +1,4 @@
-#include "drivers/emulator/cascade_controller.h"
+#include <legbench/drivers/emulator/cascade_controller.h>
 
 #include <algorithm>
 #include <cmath>

@@ -37,9 +37,9 @@
 #include <numbers>
 #include <optional>
 
-#include "drivers/cia402/drive_units.h"
-#include "drivers/cia402/modes.h"
-#include "drivers/emulator/motor_model.h"
+#include <legbench/drivers/cia402/drive_units.h>
+#include <legbench/drivers/cia402/modes.h>
+#include <legbench/drivers/emulator/motor_model.h>
 
 namespace legbench::emulator {
 

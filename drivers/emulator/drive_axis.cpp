@@ -1,4 +1,4 @@
-#include "drivers/emulator/drive_axis.h"
+#include <legbench/drivers/emulator/drive_axis.h>
 
 #include <algorithm>
 #include <sstream>

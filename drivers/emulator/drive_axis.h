@@ -36,12 +36,12 @@
 #include <cstdint>
 #include <optional>
 
-#include "drivers/cia402/drive_units.h"
-#include "drivers/cia402/modes.h"
-#include "drivers/emulator/cascade_controller.h"
-#include "drivers/emulator/gear_model.h"
-#include "drivers/emulator/motor_model.h"
-#include "plant/drive_parameters.h"
+#include <legbench/drivers/cia402/drive_units.h>
+#include <legbench/drivers/cia402/modes.h>
+#include <legbench/drivers/emulator/cascade_controller.h>
+#include <legbench/drivers/emulator/gear_model.h>
+#include <legbench/drivers/emulator/motor_model.h>
+#include <legbench/plant/drive_parameters.h>
 
 namespace legbench::emulator {
 

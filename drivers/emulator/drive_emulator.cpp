@@ -1,4 +1,4 @@
-#include "drivers/emulator/drive_emulator.h"
+#include <legbench/drivers/emulator/drive_emulator.h>
 
 #include <cmath>
 #include <numbers>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "drivers/canopen/sync.h"
+#include <legbench/drivers/canopen/sync.h>
 
 namespace legbench::emulator {
 

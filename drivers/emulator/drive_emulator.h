@@ -35,18 +35,18 @@
 #include <utility>
 #include <vector>
 
-#include "drivers/can/can_frame.h"
-#include "drivers/canopen/cob_id.h"
-#include "drivers/emulator/drive_set_physics.h"
-#include "drivers/emulator/emulated_drive.h"
-#include "drivers/emulator/fault_spec.h"
-#include "drivers/emulator/frame_sink.h"
-#include "plant/drive_parameters.h"
-#include "plant/hip_motion.h"
-#include "plant/leg_parameters.h"
-#include "plant/warped_motion.h"
-#include "drivers/hip/hip_bring_up_pdo.h"
-#include "drivers/hip/hip_time_pdo.h"
+#include <legbench/drivers/can/can_frame.h>
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/emulator/drive_set_physics.h>
+#include <legbench/drivers/emulator/emulated_drive.h>
+#include <legbench/drivers/emulator/fault_spec.h>
+#include <legbench/drivers/emulator/frame_sink.h>
+#include <legbench/plant/drive_parameters.h>
+#include <legbench/plant/hip_motion.h>
+#include <legbench/plant/leg_parameters.h>
+#include <legbench/plant/warped_motion.h>
+#include <legbench/drivers/hip/hip_bring_up_pdo.h>
+#include <legbench/drivers/hip/hip_time_pdo.h>
 
 namespace legbench::emulator {
 

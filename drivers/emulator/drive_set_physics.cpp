@@ -1,10 +1,10 @@
-#include "drivers/emulator/drive_set_physics.h"
+#include <legbench/drivers/emulator/drive_set_physics.h>
 
 #include <exception>
 #include <limits>
 #include <string>
 
-#include "plant/newton_euler.h"
+#include <legbench/plant/newton_euler.h>
 
 namespace legbench::emulator {
 

@@ -36,11 +36,11 @@
 #include <optional>
 #include <string>
 
-#include "drivers/emulator/drive_axis.h"
-#include "plant/drive_parameters.h"
-#include "plant/hip_motion.h"
-#include "plant/leg_model.h"
-#include "plant/leg_simulation.h"
+#include <legbench/drivers/emulator/drive_axis.h>
+#include <legbench/plant/drive_parameters.h>
+#include <legbench/plant/hip_motion.h>
+#include <legbench/plant/leg_model.h>
+#include <legbench/plant/leg_simulation.h>
 
 namespace legbench::emulator {
 

@@ -1,13 +1,13 @@
-#include "drivers/emulator/emulated_drive.h"
+#include <legbench/drivers/emulator/emulated_drive.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
-#include "drivers/canopen/emcy.h"
-#include "drivers/canopen/sync.h"
-#include "drivers/cia402/homing.h"
-#include "drivers/cia402/objects.h"
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/canopen/sync.h>
+#include <legbench/drivers/cia402/homing.h>
+#include <legbench/drivers/cia402/objects.h>
 
 namespace legbench::emulator {
 

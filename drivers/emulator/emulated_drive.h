@@ -71,17 +71,17 @@
 #include <span>
 #include <string>
 
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/heartbeat.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/canopen/pdo.h"
-#include "drivers/canopen/sdo_server.h"
-#include "drivers/cia402/drive_units.h"
-#include "drivers/cia402/modes.h"
-#include "drivers/cia402/state_machine.h"
-#include "drivers/emulator/drive_axis.h"
-#include "drivers/emulator/frame_sink.h"
-#include "drivers/emulator/object_store.h"
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/heartbeat.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/canopen/pdo.h>
+#include <legbench/drivers/canopen/sdo_server.h>
+#include <legbench/drivers/cia402/drive_units.h>
+#include <legbench/drivers/cia402/modes.h>
+#include <legbench/drivers/cia402/state_machine.h>
+#include <legbench/drivers/emulator/drive_axis.h>
+#include <legbench/drivers/emulator/frame_sink.h>
+#include <legbench/drivers/emulator/object_store.h>
 
 namespace legbench::emulator {
 

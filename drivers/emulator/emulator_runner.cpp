@@ -1,4 +1,4 @@
-#include "drivers/emulator/emulator_runner.h"
+#include <legbench/drivers/emulator/emulator_runner.h>
 
 #include <pthread.h>
 #include <sched.h>
@@ -15,11 +15,11 @@
 #include <chrono>
 #include <string>
 
-#include "drivers/can/bus_error.h"
-#include "drivers/can/fixed_ring.h"
-#include "drivers/can/hub_control.h"
-#include "drivers/can/unix_seqpacket.h"
-#include "drivers/emulator/fault_spec.h"
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/fixed_ring.h>
+#include <legbench/drivers/can/hub_control.h>
+#include <legbench/drivers/can/unix_seqpacket.h>
+#include <legbench/drivers/emulator/fault_spec.h>
 
 namespace legbench::emulator {
 

@@ -28,9 +28,9 @@
 #include <string_view>
 #include <thread>
 
-#include "drivers/can/bus.h"
-#include "drivers/can/file_descriptor.h"
-#include "drivers/emulator/drive_emulator.h"
+#include <legbench/drivers/can/bus.h>
+#include <legbench/drivers/can/file_descriptor.h>
+#include <legbench/drivers/emulator/drive_emulator.h>
 
 namespace legbench::emulator {
 

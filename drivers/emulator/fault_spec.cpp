@@ -1,12 +1,12 @@
-#include "drivers/emulator/fault_spec.h"
+#include <legbench/drivers/emulator/fault_spec.h>
 
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <utility>
 
-#include "drivers/canopen/cob_id.h"
-#include "plant/leg_parameters.h"
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::emulator {
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <span>
 
-#include "drivers/can/can_frame.h"
+#include <legbench/drivers/can/can_frame.h>
 
 namespace legbench::emulator {
 

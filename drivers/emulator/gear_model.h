@@ -29,7 +29,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "plant/drive_parameters.h"
+#include <legbench/plant/drive_parameters.h>
 
 namespace legbench::emulator {
 

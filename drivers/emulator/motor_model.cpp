@@ -1,4 +1,4 @@
-#include "drivers/emulator/motor_model.h"
+#include <legbench/drivers/emulator/motor_model.h>
 
 #include <algorithm>
 #include <cmath>

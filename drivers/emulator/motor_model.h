@@ -15,7 +15,7 @@
 // to its demand (cascade_controller.h): the peak limit at all times, the continuous one while the winding
 // is at its temperature limit (see current_limit_A). Pure: no allocation, no I/O.
 
-#include "plant/drive_parameters.h"
+#include <legbench/plant/drive_parameters.h>
 
 namespace legbench::emulator {
 

@@ -1,4 +1,4 @@
-#include "drivers/emulator/object_store.h"
+#include <legbench/drivers/emulator/object_store.h>
 
 #include <algorithm>
 #include <stdexcept>

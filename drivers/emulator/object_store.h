@@ -32,12 +32,12 @@
 #include <string_view>
 #include <vector>
 
-#include "drivers/canopen/object_dictionary.h"
-#include "drivers/canopen/pdo.h"
-#include "drivers/canopen/result.h"
-#include "drivers/canopen/sdo_abort.h"
-#include "drivers/canopen/sdo_server.h"
-#include "drivers/cia402/objects.h"
+#include <legbench/drivers/canopen/object_dictionary.h>
+#include <legbench/drivers/canopen/pdo.h>
+#include <legbench/drivers/canopen/result.h>
+#include <legbench/drivers/canopen/sdo_abort.h>
+#include <legbench/drivers/canopen/sdo_server.h>
+#include <legbench/drivers/cia402/objects.h>
 
 namespace legbench::emulator {
 

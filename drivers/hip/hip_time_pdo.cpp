@@ -1,4 +1,4 @@
-#include "drivers/hip/hip_time_pdo.h"
+#include <legbench/drivers/hip/hip_time_pdo.h>
 
 #include <cmath>
 #include <limits>

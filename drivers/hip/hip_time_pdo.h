@@ -19,9 +19,9 @@
 #include <cstdint>
 #include <optional>
 
-#include "drivers/can/can_frame.h"
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/pdo.h"
+#include <legbench/drivers/can/can_frame.h>
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/pdo.h>
 
 namespace legbench::hip {
 

@@ -1,4 +1,4 @@
-#include "drivers/master/canopen_master.h"
+#include <legbench/drivers/master/canopen_master.h>
 
 #include <poll.h>
 
@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <utility>
 
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/object_dictionary.h"
-#include "drivers/canopen/sdo_abort.h"
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/object_dictionary.h>
+#include <legbench/drivers/canopen/sdo_abort.h>
 
 namespace legbench::master {
 

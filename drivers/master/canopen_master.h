@@ -63,19 +63,19 @@
 #include <string>
 #include <vector>
 
-#include "drivers/can/bus.h"
-#include "drivers/can/error_state.h"
-#include "drivers/can/fixed_ring.h"
-#include "drivers/canopen/bus_load.h"
-#include "drivers/canopen/emcy.h"
-#include "drivers/canopen/heartbeat.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/canopen/pdo.h"
-#include "drivers/canopen/sdo_client.h"
-#include "drivers/canopen/sync.h"
-#include "drivers/master/bus_clock.h"
-#include "drivers/master/cyclic_pdos.h"
-#include "drivers/master/master_event.h"
+#include <legbench/drivers/can/bus.h>
+#include <legbench/drivers/can/error_state.h>
+#include <legbench/drivers/can/fixed_ring.h>
+#include <legbench/drivers/canopen/bus_load.h>
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/canopen/heartbeat.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/canopen/pdo.h>
+#include <legbench/drivers/canopen/sdo_client.h>
+#include <legbench/drivers/canopen/sync.h>
+#include <legbench/drivers/master/bus_clock.h>
+#include <legbench/drivers/master/cyclic_pdos.h>
+#include <legbench/drivers/master/master_event.h>
 
 namespace legbench::master {
 

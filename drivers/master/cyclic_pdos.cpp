@@ -1,4 +1,4 @@
-#include "drivers/master/cyclic_pdos.h"
+#include <legbench/drivers/master/cyclic_pdos.h>
 
 namespace legbench::master {
 

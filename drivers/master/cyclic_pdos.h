@@ -18,10 +18,10 @@
 #include <optional>
 #include <vector>
 
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/pdo.h"
-#include "drivers/cia402/default_pdos.h"
-#include "drivers/cia402/modes.h"
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/pdo.h>
+#include <legbench/drivers/cia402/default_pdos.h>
+#include <legbench/drivers/cia402/modes.h>
 
 namespace legbench::master {
 

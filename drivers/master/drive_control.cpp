@@ -1,10 +1,10 @@
-#include "drivers/master/drive_control.h"
+#include <legbench/drivers/master/drive_control.h>
 
 #include <limits>
 #include <stdexcept>
 #include <string>
 
-#include "drivers/cia402/objects.h"
+#include <legbench/drivers/cia402/objects.h>
 
 namespace legbench::master {
 

@@ -31,11 +31,11 @@
 #include <cstdint>
 #include <optional>
 
-#include "drivers/cia402/drive_units.h"
-#include "drivers/cia402/homing.h"
-#include "drivers/cia402/modes.h"
-#include "drivers/cia402/state_machine.h"
-#include "drivers/master/canopen_master.h"
+#include <legbench/drivers/cia402/drive_units.h>
+#include <legbench/drivers/cia402/homing.h>
+#include <legbench/drivers/cia402/modes.h>
+#include <legbench/drivers/cia402/state_machine.h>
+#include <legbench/drivers/master/canopen_master.h>
 
 namespace legbench::master {
 

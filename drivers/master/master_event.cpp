@@ -1,4 +1,4 @@
-#include "drivers/master/master_event.h"
+#include <legbench/drivers/master/master_event.h>
 
 #include <algorithm>
 #include <cstdio>

@@ -17,7 +17,7 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/commands/cyclictest_run.h"
+#include <legbench/bench/commands/cyclictest_run.h>
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
 

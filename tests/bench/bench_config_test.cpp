@@ -1,13 +1,13 @@
 // The bench configuration: defaults that run the embedded emulator, the example file, and every class
 // of bad input with its FILE:LINE:COL.
-#include "bench/config/bench_config.h"
+#include <legbench/bench/config/bench_config.h>
 
 #include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
 
-#include "bench/config/config_error.h"
+#include <legbench/bench/config/config_error.h>
 #include "tests/support/test_directory.h"
 
 namespace {

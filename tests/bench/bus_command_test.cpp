@@ -31,12 +31,12 @@
 #include <thread>
 #include <vector>
 
-#include "drivers/can/bus.h"
-#include "drivers/can/candump_log.h"
-#include "drivers/can/hub_control.h"
-#include "drivers/can/hub_stats.h"
-#include "drivers/can/virtual_bus.h"
-#include "drivers/can/virtual_hub.h"
+#include <legbench/drivers/can/bus.h>
+#include <legbench/drivers/can/candump_log.h>
+#include <legbench/drivers/can/hub_control.h>
+#include <legbench/drivers/can/hub_stats.h>
+#include <legbench/drivers/can/virtual_bus.h>
+#include <legbench/drivers/can/virtual_hub.h>
 
 extern char** environ;
 

@@ -1,7 +1,7 @@
 // bench/config/data_paths.h: the data root found from an executable's directory, installed tree
 // first, then the source tree of a build (inside it, or named by a build directory's CMakeCache.txt).
 
-#include "bench/config/data_paths.h"
+#include <legbench/bench/config/data_paths.h>
 
 #include <gtest/gtest.h>
 

@@ -19,13 +19,13 @@
 #include <variant>
 #include <vector>
 
-#include "drivers/can/hub_control.h"
-#include "drivers/can/virtual_bus.h"
-#include "drivers/can/virtual_hub.h"
-#include "drivers/canopen/emcy.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/canopen/sdo_client.h"
-#include "drivers/canopen/sync.h"
+#include <legbench/drivers/can/hub_control.h>
+#include <legbench/drivers/can/virtual_bus.h>
+#include <legbench/drivers/can/virtual_hub.h>
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/canopen/sdo_client.h>
+#include <legbench/drivers/canopen/sync.h>
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
 

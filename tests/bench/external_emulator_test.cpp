@@ -22,7 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "plant/leg_parameters.h"
+#include <legbench/plant/leg_parameters.h>
 #include "tests/support/legbench_child.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"

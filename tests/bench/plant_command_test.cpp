@@ -11,8 +11,8 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/gnuplot.h"
-#include "bench/plant_report.h"
+#include <legbench/bench/report/gnuplot.h>
+#include <legbench/bench/report/plant_report.h>
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
 

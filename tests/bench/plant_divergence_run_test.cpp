@@ -15,8 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "drivers/cia402/state_machine.h"
-#include "plant/leg_parameters.h"
+#include <legbench/drivers/cia402/state_machine.h>
+#include <legbench/plant/leg_parameters.h>
 #include "tests/support/legbench_child.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"

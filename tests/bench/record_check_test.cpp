@@ -19,7 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "bench/run/run_recorder.h"
+#include <legbench/bench/run/run_recorder.h>
 #include "tests/support/background_process.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"

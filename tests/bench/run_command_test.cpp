@@ -22,7 +22,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "bench/telemetry/dds_recorder.h"
+#include <legbench/bench/telemetry/dds_recorder.h>
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
 

@@ -27,14 +27,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/pdo.h"
-#include "drivers/cia402/controlword.h"
-#include "drivers/cia402/modes.h"
-#include "drivers/cia402/objects.h"
-#include "drivers/cia402/state_machine.h"
-#include "drivers/master/cyclic_pdos.h"
-#include "plant/leg_parameters.h"
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/pdo.h>
+#include <legbench/drivers/cia402/controlword.h>
+#include <legbench/drivers/cia402/modes.h>
+#include <legbench/drivers/cia402/objects.h>
+#include <legbench/drivers/cia402/state_machine.h>
+#include <legbench/drivers/master/cyclic_pdos.h>
+#include <legbench/plant/leg_parameters.h>
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
 

@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/config/config_error.h"
-#include "bench/config/drive_data.h"
-#include "bench/config/scenario.h"
-#include "bench/config/yaml_location.h"
-#include "plant/drive_parameters.h"
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/config/yaml_location.h>
+#include <legbench/plant/drive_parameters.h>
 #include "tests/support/test_directory.h"
 
 namespace {

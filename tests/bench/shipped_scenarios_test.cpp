@@ -12,10 +12,10 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
-#include "bench/config/scenario.h"
-#include "plant/hip_trajectory.h"
-#include "plant/kinematics.h"
-#include "plant/leg_model.h"
+#include <legbench/bench/config/scenario.h>
+#include <legbench/plant/hip_trajectory.h>
+#include <legbench/plant/kinematics.h>
+#include <legbench/plant/leg_model.h>
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
 

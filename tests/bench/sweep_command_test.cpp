@@ -13,7 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "bench/commands/sweep_plan.h"
+#include <legbench/bench/commands/sweep_plan.h>
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
 

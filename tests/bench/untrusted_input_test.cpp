@@ -11,15 +11,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "bench/config/bench_config.h"
-#include "bench/config/config_error.h"
-#include "bench/config/drive_data.h"
-#include "bench/config/input_file.h"
-#include "bench/config/scenario.h"
-#include "bench/config/text_checks.h"
-#include "bench/gnuplot.h"
-#include "bench/run/run_figures.h"
-#include "bench/run/text_escaping.h"
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/input_file.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/config/text_checks.h>
+#include <legbench/bench/report/gnuplot.h>
+#include <legbench/bench/report/run_figures.h>
+#include <legbench/bench/run/text_escaping.h>
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
 

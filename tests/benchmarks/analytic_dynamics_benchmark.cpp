@@ -3,8 +3,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "plant/lagrange_euler.h"
-#include "plant/newton_euler.h"
+#include <legbench/plant/lagrange_euler.h>
+#include <legbench/plant/newton_euler.h>
 
 namespace {
 

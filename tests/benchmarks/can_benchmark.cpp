@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "drivers/can/candump_log.h"
-#include "drivers/can/virtual_bus.h"
-#include "drivers/can/virtual_hub.h"
+#include <legbench/drivers/can/candump_log.h>
+#include <legbench/drivers/can/virtual_bus.h>
+#include <legbench/drivers/can/virtual_hub.h>
 
 namespace {
 

@@ -2,7 +2,7 @@
 // sample (DdsPublisher::drain_now(): pop from the ring, convert to legbench::msg::JointState,
 // dds_write, as the daemon's writer thread does) until a reader has taken it (a waitset on a read
 // condition, dds_take with Cyclone's loaned buffers). One sample in flight at a time, so each
-// iteration is one latency; the loop's own histogram (bench/loop/latency_histogram.h) gives p50 and
+// iteration is one latency; the loop's own histogram (bench/timing/latency_histogram.h) gives p50 and
 // p99 as counters. Local delivery only: no UDP, no wire — the floor under what a dashboard on this
 // machine sees, not a network figure. The writer thread's own poll period (1 ms by default, see
 // DdsPublisherOptions) comes on top of it in the daemon.
@@ -15,11 +15,11 @@
 #include <memory>
 #include <string>
 
-#include "bench/loop/latency_histogram.h"
-#include "bench/telemetry/cyclone_config.h"
-#include "bench/telemetry/dds_entities.h"
-#include "bench/telemetry/dds_publisher.h"
-#include "bench/telemetry/telemetry_queue.h"
+#include <legbench/bench/timing/latency_histogram.h>
+#include <legbench/bench/telemetry/cyclone_config.h>
+#include <legbench/bench/telemetry/dds_entities.h>
+#include <legbench/bench/telemetry/dds_publisher.h>
+#include <legbench/bench/telemetry/telemetry_queue.h>
 
 namespace {
 
@@ -87,7 +87,7 @@ void BM_JointStateWriteToTakeLatency(benchmark::State& state) {
     state.SkipWithError("the reader did not match the JointState writer");
     return;
   }
-  const auto latency = std::make_unique<legbench::loop::LatencySnapshot>();  // 28 KiB of buckets
+  const auto latency = std::make_unique<legbench::timing::LatencySnapshot>();  // 28 KiB of buckets
   std::int64_t i = 0;
   std::int64_t lost = 0;
   for (auto _ : state) {

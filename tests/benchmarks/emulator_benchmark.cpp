@@ -8,13 +8,13 @@
 
 #include <cmath>
 
-#include "bench/config/drive_data.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/canopen/sync.h"
-#include "drivers/cia402/controlword.h"
-#include "drivers/cia402/default_pdos.h"
-#include "drivers/emulator/drive_emulator.h"
-#include "plant/hip_motion.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/canopen/sync.h>
+#include <legbench/drivers/cia402/controlword.h>
+#include <legbench/drivers/cia402/default_pdos.h>
+#include <legbench/drivers/emulator/drive_emulator.h>
+#include <legbench/plant/hip_motion.h>
 
 namespace {
 

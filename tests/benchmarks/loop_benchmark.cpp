@@ -18,21 +18,21 @@
 #include <random>
 #include <thread>
 
-#include "bench/loop/cycle_stats.h"
-#include "bench/loop/latency_histogram.h"
-#include "bench/loop/realtime_clock.h"
-#include "bench/loop/realtime_setup.h"
+#include <legbench/bench/timing/cycle_stats.h>
+#include <legbench/bench/timing/latency_histogram.h>
+#include <legbench/bench/timing/realtime_clock.h>
+#include <legbench/bench/timing/realtime_setup.h>
 
 namespace {
 
-using legbench::loop::CycleStats;
-using legbench::loop::CycleStatsReader;
-using legbench::loop::CycleSummary;
-using legbench::loop::CycleTiming;
-using legbench::loop::LatencyHistogram;
-using legbench::loop::LatencySnapshot;
-using legbench::loop::RealTimeClock;
-using legbench::loop::RealtimeOptions;
+using legbench::timing::CycleStats;
+using legbench::timing::CycleStatsReader;
+using legbench::timing::CycleSummary;
+using legbench::timing::CycleTiming;
+using legbench::timing::LatencyHistogram;
+using legbench::timing::LatencySnapshot;
+using legbench::timing::RealTimeClock;
+using legbench::timing::RealtimeOptions;
 
 // Latency-like values (20 us +- 4 us, a tail to milliseconds), drawn once.
 const std::array<std::int64_t, 4096>& sample_values() {
@@ -126,7 +126,7 @@ void BM_LoopRealTimeWakeup(benchmark::State& state) {
       if (mode > 0) {
         RealtimeOptions options;
         if (mode == 1) options.fifo_priority.reset();
-        fifo_ok = legbench::loop::apply_realtime_setup(options).fifo_priority.ok;
+        fifo_ok = legbench::timing::apply_realtime_setup(options).fifo_priority.ok;
       }
       RealTimeClock clock(std::chrono::milliseconds(1));
       auto stats = std::make_unique<CycleStats>();

@@ -14,11 +14,11 @@
 #include <thread>
 #include <vector>
 
-#include "drivers/can/virtual_bus.h"
-#include "drivers/can/virtual_hub.h"
-#include "drivers/cia402/default_pdos.h"
-#include "drivers/master/canopen_master.h"
-#include "drivers/master/drive_control.h"
+#include <legbench/drivers/can/virtual_bus.h>
+#include <legbench/drivers/can/virtual_hub.h>
+#include <legbench/drivers/cia402/default_pdos.h>
+#include <legbench/drivers/master/canopen_master.h>
+#include <legbench/drivers/master/drive_control.h>
 #include "tests/drivers/master/test_slaves.h"
 
 namespace {

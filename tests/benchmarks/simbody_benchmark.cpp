@@ -7,9 +7,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "plant/leg_simulation.h"
-#include "plant/newton_euler.h"
-#include "plant/simbody_inverse_dynamics.h"
+#include <legbench/plant/leg_simulation.h>
+#include <legbench/plant/newton_euler.h>
+#include <legbench/plant/simbody_inverse_dynamics.h>
 
 namespace legbench::plant {
 namespace {

@@ -9,9 +9,9 @@
 
 #include <string>
 
-#include "bench/telemetry/dds_publisher.h"
-#include "bench/telemetry/dds_recorder.h"
-#include "bench/telemetry/telemetry_queue.h"
+#include <legbench/bench/telemetry/dds_publisher.h>
+#include <legbench/bench/telemetry/dds_recorder.h>
+#include <legbench/bench/telemetry/telemetry_queue.h>
 
 namespace {
 

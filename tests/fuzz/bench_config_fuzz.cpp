@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <string>
 
-#include "bench/config/bench_config.h"
-#include "bench/config/config_error.h"
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/config_error.h>
 #include "tests/fuzz/fuzz_input.h"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <optional>
 #include <span>
 
-#include "drivers/can/can_frame.h"
+#include <legbench/drivers/can/can_frame.h>
 
 using legbench::can::CanFrame;
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "drivers/can/candump_log.h"
+#include <legbench/drivers/can/candump_log.h>
 #include "tests/fuzz/fuzz_input.h"
 
 using legbench::can::CandumpError;

@@ -11,14 +11,14 @@
 #include <span>
 #include <vector>
 
-#include "drivers/can/can_frame.h"
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/emcy.h"
-#include "drivers/canopen/heartbeat.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/canopen/pdo.h"
-#include "drivers/canopen/sdo.h"
-#include "drivers/canopen/sync.h"
+#include <legbench/drivers/can/can_frame.h>
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/canopen/heartbeat.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/canopen/pdo.h>
+#include <legbench/drivers/canopen/sdo.h>
+#include <legbench/drivers/canopen/sync.h>
 #include "tests/fuzz/fuzz_input.h"
 
 namespace co = legbench::canopen;

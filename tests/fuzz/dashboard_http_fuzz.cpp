@@ -12,8 +12,8 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
 
-#include "bench/dashboard/http_request_parser.h"
-#include "bench/dashboard/request_target.h"
+#include <legbench/bench/dashboard/http_request_parser.h>
+#include <legbench/bench/dashboard/request_target.h>
 
 namespace http = boost::beast::http;
 namespace dash = legbench::dashboard;

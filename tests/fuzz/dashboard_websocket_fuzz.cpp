@@ -15,7 +15,7 @@
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/websocket.hpp>
 
-#include "bench/dashboard/foxglove_protocol.h"
+#include <legbench/bench/dashboard/foxglove_protocol.h>
 
 namespace beast = boost::beast;
 namespace websocket = beast::websocket;

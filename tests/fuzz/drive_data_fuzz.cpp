@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "bench/config/config_error.h"
-#include "bench/config/drive_data.h"
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/config/drive_data.h>
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

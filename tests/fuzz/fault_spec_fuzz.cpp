@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "drivers/emulator/fault_spec.h"
+#include <legbench/drivers/emulator/fault_spec.h>
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "drivers/can/hub_command.h"
-#include "drivers/can/hub_stats.h"
+#include <legbench/drivers/can/hub_command.h>
+#include <legbench/drivers/can/hub_stats.h>
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

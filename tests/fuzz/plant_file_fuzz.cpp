@@ -9,10 +9,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "bench/config/config_error.h"
-#include "bench/config/drive_data.h"
-#include "bench/config/leg_parameters_yaml.h"
-#include "plant/leg_model.h"
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/leg_parameters_yaml.h>
+#include <legbench/plant/leg_model.h>
 
 namespace {
 

@@ -9,9 +9,9 @@
 #include <variant>
 #include <vector>
 
-#include "drivers/can/can_frame.h"
-#include "drivers/canopen/sdo.h"
-#include "drivers/canopen/sdo_client.h"
+#include <legbench/drivers/can/can_frame.h>
+#include <legbench/drivers/canopen/sdo.h>
+#include <legbench/drivers/canopen/sdo_client.h>
 #include "tests/fuzz/fuzz_input.h"
 
 namespace co = legbench::canopen;

@@ -9,10 +9,10 @@
 #include <optional>
 #include <string>
 
-#include "drivers/can/can_frame.h"
-#include "drivers/canopen/sdo.h"
-#include "drivers/canopen/sdo_server.h"
-#include "drivers/emulator/object_store.h"
+#include <legbench/drivers/can/can_frame.h>
+#include <legbench/drivers/canopen/sdo.h>
+#include <legbench/drivers/canopen/sdo_server.h>
+#include <legbench/drivers/emulator/object_store.h>
 #include "tests/fuzz/fuzz_input.h"
 
 namespace co = legbench::canopen;

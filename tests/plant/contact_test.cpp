@@ -2,7 +2,7 @@
 // drag), and the plant standing on the ground: settling to body weight, the unloaded hip lifting the
 // foot, a drop without blow-up at the 1 ms step, and a foot held still on a running belt.
 
-#include "plant/contact_force.h"
+#include <legbench/plant/contact_force.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "plant/leg_simulation.h"
+#include <legbench/plant/leg_simulation.h>
 
 namespace legbench::plant {
 namespace {

@@ -1,18 +1,18 @@
 // contact_joint_torques against the Simbody plant: with the foot pressed into the ground and sliding
 // (so both the normal and the friction forces act), the joint torques the drives apply equal the
 // inverse dynamics of the state the plant reaches minus the contact's joint torques, to 1e-6 N m.
-// This is the stance half of the daemon's model check (bench/run/model_check.h).
+// This is the stance half of the daemon's model check (bench/report/model_check.h).
 
-#include "plant/contact_torque.h"
+#include <legbench/plant/contact_torque.h>
 
 #include <iostream>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
-#include "plant/kinematics.h"
-#include "plant/leg_simulation.h"
-#include "plant/newton_euler.h"
+#include <legbench/plant/kinematics.h>
+#include <legbench/plant/leg_simulation.h>
+#include <legbench/plant/newton_euler.h>
 
 namespace legbench::plant {
 namespace {

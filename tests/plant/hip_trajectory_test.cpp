@@ -1,4 +1,4 @@
-#include "plant/hip_trajectory.h"
+#include <legbench/plant/hip_trajectory.h>
 
 #include <gtest/gtest.h>
 

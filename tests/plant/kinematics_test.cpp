@@ -1,7 +1,7 @@
 // Forward kinematics: the D-H chain against the closed form of plant-model.md, frame properties, the
 // socket pose in the world, and the sign conventions (flexion, plantarflexion, inversion).
 
-#include "plant/kinematics.h"
+#include <legbench/plant/kinematics.h>
 
 #include <cmath>
 #include <numbers>

@@ -2,7 +2,7 @@
 // response to unit accelerations), each term of the decomposition against Newton-Euler, and energy
 // conservation of the free leg integrated with the Lagrange-Euler equations.
 
-#include "plant/lagrange_euler.h"
+#include <legbench/plant/lagrange_euler.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,10 +15,10 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "plant/dual_number.h"
-#include "plant/joint_friction.h"
-#include "plant/kinematics.h"
-#include "plant/newton_euler.h"
+#include <legbench/plant/dual_number.h>
+#include <legbench/plant/joint_friction.h>
+#include <legbench/plant/kinematics.h>
+#include <legbench/plant/newton_euler.h>
 #include "tests/plant/random_states.h"
 
 namespace legbench::plant {

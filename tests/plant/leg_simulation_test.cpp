@@ -2,7 +2,7 @@
 // friction and armature, both solvers), free fall, energy conservation, exact hip prescription,
 // substeps, the first-same-as-last torque correction, and zero heap allocation per step.
 
-#include "plant/leg_simulation.h"
+#include <legbench/plant/leg_simulation.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,9 +13,9 @@
 
 #include <gtest/gtest.h>
 
-#include "plant/newton_euler.h"
-#include "plant/simbody_inverse_dynamics.h"
-#include "plant/simbody_leg.h"
+#include <legbench/plant/newton_euler.h>
+#include <legbench/plant/simbody_inverse_dynamics.h>
+#include <legbench/plant/simbody_leg.h>
 #include "tests/plant/random_states.h"
 #include "tests/support/allocation_counter.h"
 

@@ -1,7 +1,7 @@
 // Newton-Euler inverse dynamics: hand-derived static and dynamic cases, base motion, friction and
 // armature, and agreement with Lagrange-Euler over random gait-like states (the paper's own proof).
 
-#include "plant/newton_euler.h"
+#include <legbench/plant/newton_euler.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "plant/lagrange_euler.h"
+#include <legbench/plant/lagrange_euler.h>
 #include "tests/plant/random_states.h"
 
 namespace legbench::plant {

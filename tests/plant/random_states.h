@@ -5,8 +5,8 @@
 #include <numbers>
 #include <random>
 
-#include "plant/hip_motion.h"
-#include "plant/leg_parameters.h"
+#include <legbench/plant/hip_motion.h>
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::plant {
 

@@ -3,7 +3,7 @@
 // SimbodyLeg helpers the forward simulation relies on (its own mass matrix and residual) against
 // Simbody's calcM and calcResidualForceIgnoringConstraints.
 
-#include "plant/simbody_inverse_dynamics.h"
+#include <legbench/plant/simbody_inverse_dynamics.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,10 +13,10 @@
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
-#include "plant/kinematics.h"
-#include "plant/lagrange_euler.h"
-#include "plant/newton_euler.h"
-#include "plant/simbody_leg.h"
+#include <legbench/plant/kinematics.h>
+#include <legbench/plant/lagrange_euler.h>
+#include <legbench/plant/newton_euler.h>
+#include <legbench/plant/simbody_leg.h>
 #include "tests/plant/random_states.h"
 #include "tests/support/allocation_counter.h"
 

@@ -1,5 +1,5 @@
 // The gait's warped clock: rate 0 -> 1 -> 0, tau 0 -> D, continuous, and its derivatives consistent.
-#include "plant/time_warp.h"
+#include <legbench/plant/time_warp.h>
 
 #include <stdexcept>
 

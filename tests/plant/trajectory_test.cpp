@@ -1,4 +1,4 @@
-#include "plant/trajectory.h"
+#include <legbench/plant/trajectory.h>
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "plant/joint_trajectory.h"
+#include <legbench/plant/joint_trajectory.h>
 
 namespace legbench::plant {
 namespace {

@@ -1,11 +1,11 @@
 // Warped motion: the chain rule applied to joints and hip matches numerical differentiation of the
 // warped paths, and the settable hip clock extrapolates within a period.
-#include "plant/warped_motion.h"
+#include <legbench/plant/warped_motion.h>
 
 #include <gtest/gtest.h>
 
-#include "plant/hip_trajectory.h"
-#include "plant/trajectory.h"
+#include <legbench/plant/hip_trajectory.h>
+#include <legbench/plant/trajectory.h>
 
 namespace {
 

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "drivers/can/can_frame.h"
+#include <legbench/drivers/can/can_frame.h>
 
 namespace legbench::test {
 

@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "drivers/can/virtual_bus.h"
+#include <legbench/drivers/can/virtual_bus.h>
 #include "tests/support/independent_cia402_slave.h"
 
 namespace {

@@ -34,7 +34,7 @@
   // from before the state has only its boolean `passed`. Anything else is no pass.
   const checkState = (c) => (c.state === 'passed' || c.state === 'failed' || c.state === 'not_judged' ? c.state
     : c.state === undefined && c.passed === true ? 'passed' : 'failed');
-  // As every other output says it (bench/run/verdict_text.h): "PASS (2 checks not judged)".
+  // As every other output says it (bench/report/verdict_text.h): "PASS (2 checks not judged)".
   const verdictText = (passed, notJudged) => (passed ? 'PASS' : 'FAIL') +
     (notJudged > 0 ? ' (' + notJudged + (notJudged === 1 ? ' check' : ' checks') + ' not judged)' : '');
   const notJudgedOf = (checks) => (checks || []).filter((c) => checkState(c) === 'not_judged').length;

@@ -25,7 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/commands/child_process.h"
+#include <legbench/bench/commands/child_process.h>
 #include "tests/support/headless_chromium.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
@@ -90,7 +90,7 @@ constexpr const char* kAllChartsHavePoints =
 std::string js_string(const std::string& text) { return json(text).dump(); }
 
 // `verdict` ("PASS", "FAIL") as every output shows it for the run of `summary`: with the count of its
-// checks not judged, "PASS (1 check not judged)" (bench/run/verdict_text.h; a lockstep run has its
+// checks not judged, "PASS (1 check not judged)" (bench/report/verdict_text.h; a lockstep run has its
 // overruns not judged).
 std::string shown_verdict(const json& summary, const std::string& verdict) {
   const std::size_t n = summary.value("verdict", json::object()).value("not_judged", std::size_t{0});

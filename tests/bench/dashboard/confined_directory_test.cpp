@@ -14,8 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/dashboard/confined_directory.h"
-#include "bench/dashboard/past_runs.h"
+#include <legbench/bench/dashboard/confined_directory.h>
+#include <legbench/bench/dashboard/past_runs.h>
 #include "tests/support/test_directory.h"
 
 namespace legbench::dashboard {

@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "bench/commands/child_process.h"
+#include <legbench/bench/commands/child_process.h>
 #include "tests/support/raw_connection.h"
 #include "tests/support/test_directory.h"
 

@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/dashboard/dashboard_server.h"
+#include <legbench/bench/dashboard/dashboard_server.h>
 #include "tests/support/raw_connection.h"
 #include "tests/support/test_directory.h"
 #include "tests/support/websocket_client.h"

@@ -10,14 +10,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/dashboard/envelope_bucket.h"
-#include "bench/dashboard/foxglove_protocol.h"
-#include "bench/dashboard/live_runs.h"
-#include "bench/dashboard/outgoing_queue.h"
-#include "bench/dashboard/past_runs.h"
-#include "bench/dashboard/plot_streams.h"
-#include "bench/dashboard/request_target.h"
-#include "bench/dashboard/sample_json.h"
+#include <legbench/bench/dashboard/envelope_bucket.h>
+#include <legbench/bench/dashboard/foxglove_protocol.h>
+#include <legbench/bench/dashboard/live_runs.h>
+#include <legbench/bench/dashboard/outgoing_queue.h>
+#include <legbench/bench/dashboard/past_runs.h>
+#include <legbench/bench/dashboard/plot_streams.h>
+#include <legbench/bench/dashboard/request_target.h>
+#include <legbench/bench/dashboard/sample_json.h>
 #include "tests/support/test_directory.h"
 
 namespace legbench::dashboard {

@@ -23,7 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/commands/child_process.h"
+#include <legbench/bench/commands/child_process.h>
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
 #include "tests/support/websocket_client.h"

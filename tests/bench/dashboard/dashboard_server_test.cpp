@@ -11,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/dashboard/dashboard_server.h"
-#include "bench/dashboard/foxglove_protocol.h"
+#include <legbench/bench/dashboard/dashboard_server.h>
+#include <legbench/bench/dashboard/foxglove_protocol.h>
 #include "tests/support/test_directory.h"
 #include "tests/support/websocket_client.h"
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <variant>
 
-#include "bench/dashboard/http_request_parser.h"
+#include <legbench/bench/dashboard/http_request_parser.h>
 
 namespace legbench::dashboard {
 namespace {

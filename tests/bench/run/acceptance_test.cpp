@@ -1,5 +1,5 @@
 // The verdict: each check against its limit; a safe-stopped run fails whatever it measured.
-#include "bench/run/acceptance.h"
+#include <legbench/bench/run/acceptance.h>
 
 #include <algorithm>
 #include <numbers>

@@ -24,19 +24,19 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/config/bench_config.h"
-#include "bench/config/scenario.h"
-#include "bench/loop/lockstep_clock.h"
-#include "bench/run/bench_loop.h"
-#include "bench/run/drive_setup.h"
-#include "bench/run/embedded_bench.h"
-#include "bench/run/phase_observer.h"
-#include "bench/run/run_recorder.h"
-#include "bench/telemetry/telemetry_queue.h"
-#include "drivers/can/bus_url.h"
-#include "drivers/master/bus_clock.h"
-#include "drivers/master/canopen_master.h"
-#include "drivers/master/drive_control.h"
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/timing/lockstep_clock.h>
+#include <legbench/bench/run/bench_loop.h>
+#include <legbench/bench/run/drive_setup.h>
+#include <legbench/bench/run/embedded_bench.h>
+#include <legbench/bench/run/phase_observer.h>
+#include <legbench/bench/run/run_recorder.h>
+#include <legbench/bench/telemetry/telemetry_queue.h>
+#include <legbench/drivers/can/bus_url.h>
+#include <legbench/drivers/master/bus_clock.h>
+#include <legbench/drivers/master/canopen_master.h>
+#include <legbench/drivers/master/drive_control.h>
 #include "tests/support/allocation_counter.h"
 #include "tests/support/test_directory.h"
 
@@ -115,7 +115,7 @@ TEST_P(BenchLoopAllocation, NoHeapAllocationOnTheLoopThreadDuringTheGait) {
   EmbeddedBench embedded(scenario, scenario.parameters, bench, /*lockstep=*/true, {}, &contact);
   const std::unique_ptr<can::Bus> bus = can::open_bus(embedded.bus_url());
   master::LockstepBusClock bus_clock;
-  loop::LockstepClock loop_clock(std::chrono::milliseconds(bench.sync_period_ms));
+  timing::LockstepClock loop_clock(std::chrono::milliseconds(bench.sync_period_ms));
   master::CanopenMaster master(*bus, bus_clock, master_config(bench, scenario.control, /*lockstep=*/true));
   std::vector<std::unique_ptr<master::Cia402Drive>> drives;
   for (int j = 0; j < plant::kJointCount; ++j) {

@@ -1,7 +1,7 @@
 // The bring-up plan (bench/run/bring_up.h) and its refusals (bring_up_check.h): the lift that clears
 // the foot, the load blend continuous from the lifted state to the scenario's and jerk-bounded, the belt
 // by where the cycle starts, and exit-2 messages that name the key at its place.
-#include "bench/run/bring_up.h"
+#include <legbench/bench/run/bring_up.h>
 
 #include <cmath>
 #include <numbers>
@@ -10,14 +10,14 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/config/config_error.h"
-#include "bench/config/drive_data.h"
-#include "bench/config/scenario.h"
-#include "bench/config/yaml_location.h"
-#include "bench/run/bring_up_check.h"
-#include "bench/run/embedded_bench.h"
-#include "bench/run/min_jerk.h"
-#include "plant/hip_trajectory.h"
+#include <legbench/bench/config/config_error.h>
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/config/yaml_location.h>
+#include <legbench/bench/run/bring_up_check.h>
+#include <legbench/bench/run/embedded_bench.h>
+#include <legbench/bench/run/min_jerk.h>
+#include <legbench/plant/hip_trajectory.h>
 
 namespace {
 

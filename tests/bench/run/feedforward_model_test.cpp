@@ -1,12 +1,12 @@
 // The feed-forward: Newton-Euler on the leg with the drives' armature, and the torque to send such that
 // the drive units' kinematic conversion asks the motor for what the drive train needs.
-#include "bench/run/feedforward_model.h"
+#include <legbench/bench/run/feedforward_model.h>
 
 #include <gtest/gtest.h>
 
-#include "bench/config/drive_data.h"
-#include "drivers/cia402/drive_units.h"
-#include "plant/newton_euler.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/drivers/cia402/drive_units.h>
+#include <legbench/plant/newton_euler.h>
 
 namespace {
 

@@ -21,23 +21,23 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/config/bench_config.h"
-#include "bench/config/scenario.h"
-#include "bench/loop/lockstep_clock.h"
-#include "bench/run/bench_loop.h"
-#include "bench/run/drive_setup.h"
-#include "bench/run/embedded_bench.h"
-#include "bench/run/phase_observer.h"
-#include "bench/run/run_recorder.h"
-#include "drivers/can/bus_url.h"
-#include "drivers/can/virtual_bus.h"
-#include "drivers/canopen/cob_id.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/cia402/controlword.h"
-#include "drivers/emulator/fault_spec.h"
-#include "drivers/master/bus_clock.h"
-#include "drivers/master/canopen_master.h"
-#include "drivers/master/drive_control.h"
+#include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/config/scenario.h>
+#include <legbench/bench/timing/lockstep_clock.h>
+#include <legbench/bench/run/bench_loop.h>
+#include <legbench/bench/run/drive_setup.h>
+#include <legbench/bench/run/embedded_bench.h>
+#include <legbench/bench/run/phase_observer.h>
+#include <legbench/bench/run/run_recorder.h>
+#include <legbench/drivers/can/bus_url.h>
+#include <legbench/drivers/can/virtual_bus.h>
+#include <legbench/drivers/canopen/cob_id.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/cia402/controlword.h>
+#include <legbench/drivers/emulator/fault_spec.h>
+#include <legbench/drivers/master/bus_clock.h>
+#include <legbench/drivers/master/canopen_master.h>
+#include <legbench/drivers/master/drive_control.h>
 #include "tests/support/test_directory.h"
 
 namespace legbench::bench {
@@ -168,7 +168,7 @@ DaemonRun run_daemon(std::vector<CanFrame> to_send, std::vector<emulator::FaultS
   OtherClient other(embedded.socket_path(), gait, std::move(to_send));
   const std::unique_ptr<can::Bus> bus = can::open_bus(embedded.bus_url());
   master::LockstepBusClock bus_clock;
-  loop::LockstepClock loop_clock(std::chrono::milliseconds(bench.sync_period_ms));
+  timing::LockstepClock loop_clock(std::chrono::milliseconds(bench.sync_period_ms));
   master::CanopenMaster master(*bus, bus_clock, master_config(bench, scenario.control, /*lockstep=*/true));
   std::vector<std::unique_ptr<master::Cia402Drive>> drives;
   for (int j = 0; j < plant::kJointCount; ++j) {

@@ -2,7 +2,7 @@
 // the error's rate from measurements of different SYNCs only; cst's torque through the drive train and
 // within the drive's max torque.
 
-#include "bench/run/mode_control.h"
+#include <legbench/bench/run/mode_control.h>
 
 #include <cmath>
 #include <memory>
@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/config/drive_data.h"
-#include "bench/run/feedforward_model.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/run/feedforward_model.h>
 
 namespace legbench::bench {
 namespace {

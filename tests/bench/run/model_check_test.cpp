@@ -4,7 +4,7 @@
 // it recovers the motion from the sampled angles and times the prediction. The motion changes its
 // acceleration quickly (a 6 Hz harmonic, faster than the knee's terminal swing), where a fit that
 // holds the acceleration of row k for the mid-period before it reads a residual of its own.
-#include "bench/run/model_check.h"
+#include <legbench/bench/report/model_check.h>
 
 #include <cmath>
 #include <limits>
@@ -13,8 +13,8 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/config/drive_data.h"
-#include "bench/run/feedforward_model.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/run/feedforward_model.h>
 
 namespace {
 

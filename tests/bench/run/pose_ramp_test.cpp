@@ -1,5 +1,5 @@
 // The rest-to-rest ramp between poses: ends at rest on the target, never faster than the limits.
-#include "bench/run/pose_ramp.h"
+#include <legbench/bench/run/pose_ramp.h>
 
 #include <cmath>
 #include <limits>

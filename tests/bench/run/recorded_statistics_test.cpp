@@ -1,7 +1,7 @@
 // The drive temperatures from a recording: the highest reading per joint, the rows before the first
 // reading (nan) skipped, none when a joint was never read, and nothing at all from a recording made
 // before the temperature columns.
-#include "bench/run/recorded_statistics.h"
+#include <legbench/bench/report/recorded_statistics.h>
 
 #include <cmath>
 #include <limits>
@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/config/drive_data.h"
-#include "plant/drive_parameters.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/plant/drive_parameters.h>
 
 namespace {
 

@@ -1,6 +1,6 @@
 // The run's recording: every row the loop records reaches samples.csv, in order, also when the ring is
 // small and the writer must keep up; events land at once; a full ring counts what it dropped.
-#include "bench/run/run_recorder.h"
+#include <legbench/bench/run/run_recorder.h>
 
 #include <fstream>
 #include <sstream>

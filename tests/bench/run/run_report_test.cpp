@@ -1,7 +1,7 @@
 // The run report: summary.json parses back with the verdict, each check, the stop, the versions and
 // the bench configuration; report.md leads with the verdict, tabulates the checks and shows the figures;
 // the terminal's summary leads with the verdict too.
-#include "bench/run/run_report.h"
+#include <legbench/bench/report/run_report.h>
 
 #include <fstream>
 #include <sstream>

@@ -1,13 +1,13 @@
 // SamplesTable reads a samples.csv back by column: numbers and the phase, a run cut off mid-line keeps
 // its whole rows, and a malformed row is an error naming the file, the line and the column.
 
-#include "bench/run/samples_table.h"
+#include <legbench/bench/report/samples_table.h>
 
 #include <fstream>
 
 #include <gtest/gtest.h>
 
-#include "bench/config/config_error.h"
+#include <legbench/bench/config/config_error.h>
 #include "tests/support/test_directory.h"
 
 namespace legbench::bench {

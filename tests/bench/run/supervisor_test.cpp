@@ -1,12 +1,12 @@
 // The supervisor: each finding from its own input, the documented priority, and the safe stop's two
 // cycles.
-#include "bench/run/supervisor.h"
+#include <legbench/bench/run/supervisor.h>
 
 #include <limits>
 
 #include <gtest/gtest.h>
 
-#include "bench/run/safe_stop.h"
+#include <legbench/bench/run/safe_stop.h>
 
 namespace {
 

@@ -1,6 +1,6 @@
 // ensure_cyclone_config: the loopback config when CYCLONEDDS_URI is unset, the user's when set.
 
-#include "bench/telemetry/cyclone_config.h"
+#include <legbench/bench/telemetry/cyclone_config.h>
 
 #include <gtest/gtest.h>
 

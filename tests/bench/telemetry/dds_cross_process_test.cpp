@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "bench/telemetry/cyclone_config.h"
-#include "bench/telemetry/dds_publisher.h"
-#include "bench/telemetry/dds_recorder.h"
+#include <legbench/bench/telemetry/cyclone_config.h>
+#include <legbench/bench/telemetry/dds_publisher.h>
+#include <legbench/bench/telemetry/dds_recorder.h>
 #include "tests/bench/telemetry/telemetry_test_support.h"
 
 extern char** environ;

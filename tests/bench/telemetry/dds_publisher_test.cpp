@@ -2,7 +2,7 @@
 // of its own: the stream arrives complete and in order, late joiners get the status topics, and the
 // run id ties a run's samples together.
 
-#include "bench/telemetry/dds_publisher.h"
+#include <legbench/bench/telemetry/dds_publisher.h>
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <string>
 
-#include "bench/telemetry/dds_recorder.h"
+#include <legbench/bench/telemetry/dds_recorder.h>
 #include "tests/bench/telemetry/telemetry_test_support.h"
 
 namespace {

@@ -1,7 +1,7 @@
 // SpscRing: order and completeness across two threads, overflow drops the new sample and counts
 // it, and neither side allocates. Run it under -DLEGBENCH_SANITIZE=thread too (build-dds-tsan).
 
-#include "bench/telemetry/spsc_ring.h"
+#include <legbench/bench/telemetry/spsc_ring.h>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // TelemetryQueue: the loop's lock-free side allocates nothing; posts from several threads all
 // arrive (or are counted); counts add up.
 
-#include "bench/telemetry/telemetry_queue.h"
+#include <legbench/bench/telemetry/telemetry_queue.h>
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // textbook 135/160 bits of 8-byte classic frames), durations at real bit rates, and arbitration
 // order by the bus's own rules.
 
-#include "drivers/can/bit_timing.h"
+#include <legbench/drivers/can/bit_timing.h>
 
 #include <gtest/gtest.h>
 

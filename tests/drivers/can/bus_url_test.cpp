@@ -2,7 +2,7 @@
 // host), unknown interfaces, unknown schemes, no hub. Also the virtual bus's own behaviour behind
 // the Bus interface: no echo, filters, timeouts, a hub that goes away.
 
-#include "drivers/can/bus_url.h"
+#include <legbench/drivers/can/bus_url.h>
 
 #include <sys/socket.h>
 #include <unistd.h>
@@ -11,8 +11,8 @@
 
 #include <gtest/gtest.h>
 
-#include "drivers/can/bus_error.h"
-#include "drivers/can/virtual_hub.h"
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/virtual_hub.h>
 #include "hub_test_support.h"
 
 namespace legbench::can {

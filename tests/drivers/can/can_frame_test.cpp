@@ -2,7 +2,7 @@
 // every kind of frame, byte-identical round trips of random frames, and every invalid input refused
 // with a message that names the rule and the value.
 
-#include "drivers/can/can_frame.h"
+#include <legbench/drivers/can/can_frame.h>
 
 #include <bit>
 #include <cstring>

@@ -2,7 +2,7 @@
 // column and problem, byte-identical round trips of random frames, and can-utils' own reader
 // (log2asc) accepting every line we write.
 
-#include "drivers/can/candump_log.h"
+#include <legbench/drivers/can/candump_log.h>
 
 #include <cctype>
 #include <cstdio>

@@ -1,6 +1,6 @@
 // The fault-confinement state followed from error frames, as the kernel's drivers report them.
 
-#include "drivers/can/error_state.h"
+#include <legbench/drivers/can/error_state.h>
 
 #include <gtest/gtest.h>
 

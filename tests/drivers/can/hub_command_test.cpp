@@ -1,11 +1,11 @@
 // The hub's control language: every command parses to what it says, and every mistake is an
 // error that names the word and lists what would be right. Also the stats line both ways.
 
-#include "drivers/can/hub_command.h"
+#include <legbench/drivers/can/hub_command.h>
 
 #include <gtest/gtest.h>
 
-#include "drivers/can/hub_stats.h"
+#include <legbench/drivers/can/hub_stats.h>
 
 namespace legbench::can {
 namespace {

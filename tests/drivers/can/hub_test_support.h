@@ -10,7 +10,7 @@
 #include <string>
 #include <thread>
 
-#include "drivers/can/bus.h"
+#include <legbench/drivers/can/bus.h>
 
 namespace legbench::can::testing {
 

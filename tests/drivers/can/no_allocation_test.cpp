@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/allocation_counter.h"
-#include "drivers/can/virtual_bus.h"
-#include "drivers/can/virtual_hub.h"
+#include <legbench/drivers/can/virtual_bus.h>
+#include <legbench/drivers/can/virtual_hub.h>
 #include "hub_test_support.h"
 
 namespace legbench::can {

@@ -27,11 +27,11 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/allocation_counter.h"
-#include "drivers/can/bus_error.h"
-#include "drivers/can/bus_url.h"
-#include "drivers/can/candump_log.h"
-#include "drivers/can/file_descriptor.h"
-#include "drivers/can/socketcan_bus.h"
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/bus_url.h>
+#include <legbench/drivers/can/candump_log.h>
+#include <legbench/drivers/can/file_descriptor.h>
+#include <legbench/drivers/can/socketcan_bus.h>
 
 namespace legbench::can {
 namespace {

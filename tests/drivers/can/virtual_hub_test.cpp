@@ -2,7 +2,7 @@
 // one global order, arbitration, back-pressure, slow receivers, fault injection, bus-off, and the
 // bus-load figures against the bit-count formula.
 
-#include "drivers/can/virtual_hub.h"
+#include <legbench/drivers/can/virtual_hub.h>
 
 #include <poll.h>
 #include <sys/socket.h>
@@ -15,10 +15,10 @@
 
 #include <gtest/gtest.h>
 
-#include "drivers/can/bus_error.h"
-#include "drivers/can/hub_control.h"
-#include "drivers/can/unix_seqpacket.h"
-#include "drivers/can/virtual_bus.h"
+#include <legbench/drivers/can/bus_error.h>
+#include <legbench/drivers/can/hub_control.h>
+#include <legbench/drivers/can/unix_seqpacket.h>
+#include <legbench/drivers/can/virtual_bus.h>
 #include "hub_test_support.h"
 
 namespace legbench::can {

@@ -3,7 +3,7 @@
 // the SYNC-cycle burst (with staggered SYNC start values, interference and blocking), refused
 // configurations, and the calculator against the virtual hub's own accounting of the same frames.
 
-#include "drivers/canopen/bus_load.h"
+#include <legbench/drivers/canopen/bus_load.h>
 
 #include <unistd.h>
 
@@ -17,12 +17,12 @@
 
 #include <gtest/gtest.h>
 
-#include "drivers/can/bit_timing.h"
-#include "drivers/can/virtual_bus.h"
-#include "drivers/can/virtual_hub.h"
-#include "drivers/canopen/heartbeat.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/canopen/sync.h"
+#include <legbench/drivers/can/bit_timing.h>
+#include <legbench/drivers/can/virtual_bus.h>
+#include <legbench/drivers/can/virtual_hub.h>
+#include <legbench/drivers/canopen/heartbeat.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/canopen/sync.h>
 
 namespace legbench::canopen {
 namespace {

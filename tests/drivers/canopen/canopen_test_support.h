@@ -16,10 +16,10 @@
 #include <variant>
 #include <vector>
 
-#include "drivers/can/can_frame.h"
-#include "drivers/canopen/pdo.h"
-#include "drivers/canopen/sdo_client.h"
-#include "drivers/canopen/sdo_server.h"
+#include <legbench/drivers/can/can_frame.h>
+#include <legbench/drivers/canopen/pdo.h>
+#include <legbench/drivers/canopen/sdo_client.h>
+#include <legbench/drivers/canopen/sdo_server.h>
 
 namespace legbench::canopen::testing {
 

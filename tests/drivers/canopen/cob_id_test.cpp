@@ -1,7 +1,7 @@
 // COB-IDs of the pre-defined connection set: every function code and node-id maps to its
 // identifier and back, and everything outside the set is "unknown".
 
-#include "drivers/canopen/cob_id.h"
+#include <legbench/drivers/canopen/cob_id.h>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // EMCY: golden frames, round trips, malformed frames, and a name for every error code.
 
-#include "drivers/canopen/emcy.h"
+#include <legbench/drivers/canopen/emcy.h>
 
 #include <gtest/gtest.h>
 

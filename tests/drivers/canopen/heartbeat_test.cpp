@@ -2,7 +2,7 @@
 // once, exactly after the consumer time, and never before the first heartbeat; the producer keeps
 // its period without drift.
 
-#include "drivers/canopen/heartbeat.h"
+#include <legbench/drivers/canopen/heartbeat.h>
 
 #include <gtest/gtest.h>
 

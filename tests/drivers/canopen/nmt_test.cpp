@@ -1,7 +1,7 @@
 // NMT module control, NMT states and NMT error control (heartbeat, boot-up, node guarding):
 // golden frames, round trips, and every way a frame can fail to be one.
 
-#include "drivers/canopen/nmt.h"
+#include <legbench/drivers/canopen/nmt.h>
 
 #include <gtest/gtest.h>
 

@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include "drivers/canopen/emcy.h"
-#include "drivers/canopen/heartbeat.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/canopen/sync.h"
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/canopen/heartbeat.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/canopen/sync.h>
 #include "tests/drivers/canopen/canopen_test_support.h"
 #include "tests/support/allocation_counter.h"
 

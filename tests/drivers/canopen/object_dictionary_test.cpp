@@ -1,6 +1,6 @@
 // Object addresses and the little-endian transfer syntax of CiA 301 7.1.
 
-#include "drivers/canopen/object_dictionary.h"
+#include <legbench/drivers/canopen/object_dictionary.h>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // PDO records and mapping: COB-ID and mapping-entry bits, validation, pack/unpack of every type,
 // and the CiA 301 mapping procedure in its exact order.
 
-#include "drivers/canopen/pdo.h"
+#include <legbench/drivers/canopen/pdo.h>
 
 #include <gtest/gtest.h>
 

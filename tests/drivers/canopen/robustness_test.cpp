@@ -8,11 +8,11 @@
 #include <random>
 
 #include "canopen_test_support.h"
-#include "drivers/canopen/emcy.h"
-#include "drivers/canopen/heartbeat.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/canopen/sdo.h"
-#include "drivers/canopen/sync.h"
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/canopen/heartbeat.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/canopen/sdo.h>
+#include <legbench/drivers/canopen/sync.h>
 
 namespace legbench::canopen {
 namespace {

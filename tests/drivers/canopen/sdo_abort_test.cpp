@@ -1,6 +1,6 @@
 // Every SDO abort code of CiA 301 Table 22 has its value and a name; unknown codes say so.
 
-#include "drivers/canopen/sdo_abort.h"
+#include <legbench/drivers/canopen/sdo_abort.h>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // SdoClient against scripted server frames: timeouts on virtual time, and every way a server's
 // answer can be wrong.
 
-#include "drivers/canopen/sdo_client.h"
+#include <legbench/drivers/canopen/sdo_client.h>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // SdoServer against scripted client frames: the server's timeout, unknown and unexpected command
 // specifiers, malformed requests, aborts from the client, and size checks of segmented downloads.
 
-#include "drivers/canopen/sdo_server.h"
+#include <legbench/drivers/canopen/sdo_server.h>
 
 #include <gtest/gtest.h>
 

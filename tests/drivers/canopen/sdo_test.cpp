@@ -1,7 +1,7 @@
 // SDO frames (CiA 301 7.2.4.3): golden bytes for every message, round trips of random messages,
 // and what does not decode.
 
-#include "drivers/canopen/sdo.h"
+#include <legbench/drivers/canopen/sdo.h>
 
 #include <gtest/gtest.h>
 

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "canopen_test_support.h"
-#include "drivers/canopen/sdo.h"
-#include "drivers/canopen/sdo_client.h"
-#include "drivers/canopen/sdo_server.h"
+#include <legbench/drivers/canopen/sdo.h>
+#include <legbench/drivers/canopen/sdo_client.h>
+#include <legbench/drivers/canopen/sdo_server.h>
 
 namespace legbench::canopen {
 namespace {

@@ -1,6 +1,6 @@
 // SYNC with and without counter, and the SYNC producer's schedule and counter overflow (1019h).
 
-#include "drivers/canopen/sync.h"
+#include <legbench/drivers/canopen/sync.h>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Controlword: the command coding of CiA 402-2 against every possible controlword.
 
-#include "drivers/cia402/controlword.h"
+#include <legbench/drivers/cia402/controlword.h>
 
 #include <gtest/gtest.h>
 

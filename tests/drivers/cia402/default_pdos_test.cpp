@@ -2,7 +2,7 @@
 // value, and their configuration carried by SdoClient to an SdoServer whose object dictionary
 // enforces the CiA 301 mapping rules the way a drive does.
 
-#include "drivers/cia402/default_pdos.h"
+#include <legbench/drivers/cia402/default_pdos.h>
 
 #include <gtest/gtest.h>
 

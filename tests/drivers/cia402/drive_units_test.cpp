@@ -9,7 +9,7 @@
 //   4096 x 60 / (2 pi) = 39113.92;  rpm per joint rad/s = 3600 / (2 pi) = 572.96;  1000 per mille =
 //   0.12 x 60 = 7.2 N m.
 
-#include "drivers/cia402/drive_units.h"
+#include <legbench/drivers/cia402/drive_units.h>
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "plant/drive_parameters.h"
+#include <legbench/plant/drive_parameters.h>
 
 namespace legbench::cia402 {
 

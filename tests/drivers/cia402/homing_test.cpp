@@ -1,6 +1,6 @@
 // Homing on the current position: the count read now is made to mean the configured joint angle.
 
-#include "drivers/cia402/homing.h"
+#include <legbench/drivers/cia402/homing.h>
 
 #include <gtest/gtest.h>
 

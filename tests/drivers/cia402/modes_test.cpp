@@ -1,6 +1,6 @@
 // Modes of operation, their set-point objects, 6502h, and the 60C2h interpolation period.
 
-#include "drivers/cia402/modes.h"
+#include <legbench/drivers/cia402/modes.h>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The object table: indices, sub-indices and data types as CiA 402-2 and the EPOS4 list them.
 
-#include "drivers/cia402/objects.h"
+#include <legbench/drivers/cia402/objects.h>
 
 #include <gtest/gtest.h>
 

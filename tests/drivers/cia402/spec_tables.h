@@ -8,8 +8,8 @@
 #include <optional>
 #include <string_view>
 
-#include "drivers/cia402/controlword.h"
-#include "drivers/cia402/state_machine.h"
+#include <legbench/drivers/cia402/controlword.h>
+#include <legbench/drivers/cia402/state_machine.h>
 
 namespace legbench::cia402::testing {
 

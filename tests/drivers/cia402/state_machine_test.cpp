@@ -2,7 +2,7 @@
 // state (every one of the 65536 statuswords), every (state, controlword) pair on the drive side, the
 // events, and the master walking a drive from every state to every target.
 
-#include "drivers/cia402/state_machine.h"
+#include <legbench/drivers/cia402/state_machine.h>
 
 #include <gtest/gtest.h>
 

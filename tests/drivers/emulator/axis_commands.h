@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-#include "drivers/emulator/drive_axis.h"
+#include <legbench/drivers/emulator/drive_axis.h>
 
 namespace legbench::emulator::test {
 

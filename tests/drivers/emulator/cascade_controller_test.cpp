@@ -2,7 +2,7 @@
 // the following-error window (6065h) with its time-out (6066h). Its dynamics on an inertia are in
 // drive_axis_test.cpp.
 
-#include "drivers/emulator/cascade_controller.h"
+#include <legbench/drivers/emulator/cascade_controller.h>
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "bench/config/drive_data.h"
-#include "drivers/cia402/drive_units.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/drivers/cia402/drive_units.h>
 
 namespace legbench::emulator {
 namespace {

@@ -6,7 +6,7 @@
 // Knee units: 78643.2 increments per joint rad, 1152 rpm per joint rad/s, 1000 per mille = 0.12 N m at
 // the motor; N = 120.637, eta = 0.729.
 
-#include "drivers/emulator/drive_axis.h"
+#include <legbench/drivers/emulator/drive_axis.h>
 
 #include <gtest/gtest.h>
 
@@ -18,9 +18,9 @@
 #include <iostream>
 #include <numbers>
 
-#include "bench/config/drive_data.h"
-#include "drivers/cia402/drive_units.h"
-#include "plant/drive_parameters.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/drivers/cia402/drive_units.h>
+#include <legbench/plant/drive_parameters.h>
 
 namespace legbench::emulator {
 namespace {

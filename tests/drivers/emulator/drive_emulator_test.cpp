@@ -2,15 +2,15 @@
 // follows; every fault kind gives its EMCY, Fault, 603Fh and 1001h through its real path; fault reset;
 // faults at a time; a lockstep run is deterministic; the SYNC period follows 60C2h.
 
-#include "drivers/emulator/drive_emulator.h"
+#include <legbench/drivers/emulator/drive_emulator.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "drivers/canopen/emcy.h"
-#include "drivers/cia402/default_pdos.h"
-#include "drivers/cia402/drive_units.h"
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/cia402/default_pdos.h>
+#include <legbench/drivers/cia402/drive_units.h>
 #include "tests/drivers/emulator/emulator_harness.h"
 
 namespace legbench::emulator {

@@ -3,7 +3,7 @@
 // side, converted with cia402/drive_units.h), the plant stepped at the velocity-loop rate vs once per
 // period, and determinism.
 
-#include "drivers/emulator/drive_set_physics.h"
+#include <legbench/drivers/emulator/drive_set_physics.h>
 
 #include <gtest/gtest.h>
 
@@ -19,10 +19,10 @@
 #include <optional>
 #include <utility>
 
-#include "bench/config/drive_data.h"
-#include "drivers/cia402/drive_units.h"
-#include "plant/drive_parameters.h"
-#include "plant/newton_euler.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/drivers/cia402/drive_units.h>
+#include <legbench/plant/drive_parameters.h>
+#include <legbench/plant/newton_euler.h>
 
 namespace legbench::emulator {
 namespace {

@@ -2,15 +2,15 @@
 // PDO mapping procedure through a real SdoClient (cia402::default_pdos::pdo_configuration) and its
 // rules, SYNC -> TPDOs with the OD's content, and every CiA 402 transition driven by controlwords.
 
-#include "drivers/emulator/emulated_drive.h"
+#include <legbench/drivers/emulator/emulated_drive.h>
 
 #include <gtest/gtest.h>
 
-#include "drivers/canopen/heartbeat.h"
-#include "drivers/cia402/controlword.h"
-#include "drivers/cia402/default_pdos.h"
-#include "drivers/cia402/homing.h"
-#include "drivers/cia402/state_machine.h"
+#include <legbench/drivers/canopen/heartbeat.h>
+#include <legbench/drivers/cia402/controlword.h>
+#include <legbench/drivers/cia402/default_pdos.h>
+#include <legbench/drivers/cia402/homing.h>
+#include <legbench/drivers/cia402/state_machine.h>
 #include "tests/drivers/emulator/emulator_harness.h"
 
 namespace legbench::emulator {

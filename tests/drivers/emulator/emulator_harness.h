@@ -14,15 +14,15 @@
 #include <variant>
 #include <vector>
 
-#include "bench/config/drive_data.h"
-#include "drivers/canopen/emcy.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/canopen/pdo.h"
-#include "drivers/canopen/sdo_client.h"
-#include "drivers/canopen/sync.h"
-#include "drivers/cia402/default_pdos.h"
-#include "drivers/emulator/drive_emulator.h"
-#include "drivers/emulator/emulated_drive.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/canopen/pdo.h>
+#include <legbench/drivers/canopen/sdo_client.h>
+#include <legbench/drivers/canopen/sync.h>
+#include <legbench/drivers/cia402/default_pdos.h>
+#include <legbench/drivers/emulator/drive_emulator.h>
+#include <legbench/drivers/emulator/emulated_drive.h>
 
 namespace legbench::emulator::test {
 

@@ -3,7 +3,7 @@
 // TEXT`) relaying a runtime fault to the runner, which injects it (EMCY on the bus). Waits are bounded
 // receives on the master's bus, never sleeps.
 
-#include "drivers/emulator/emulator_runner.h"
+#include <legbench/drivers/emulator/emulator_runner.h>
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,14 +15,14 @@
 #include <variant>
 #include <vector>
 
-#include "drivers/can/hub_command.h"
-#include "drivers/can/hub_control.h"
-#include "drivers/can/virtual_bus.h"
-#include "drivers/can/virtual_hub.h"
-#include "drivers/canopen/emcy.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/canopen/sdo_client.h"
-#include "drivers/canopen/sync.h"
+#include <legbench/drivers/can/hub_command.h>
+#include <legbench/drivers/can/hub_control.h>
+#include <legbench/drivers/can/virtual_bus.h>
+#include <legbench/drivers/can/virtual_hub.h>
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/canopen/sdo_client.h>
+#include <legbench/drivers/canopen/sync.h>
 #include "tests/drivers/emulator/emulator_harness.h"
 
 namespace legbench::emulator {

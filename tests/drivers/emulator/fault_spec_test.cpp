@@ -1,7 +1,7 @@
 // Fault specs from text (fault_spec.h): every kind, joints and nodes, times, bus-off durations, and the
 // error for each way a spec can be wrong, naming the spec.
 
-#include "drivers/emulator/fault_spec.h"
+#include <legbench/drivers/emulator/fault_spec.h>
 
 #include <gtest/gtest.h>
 

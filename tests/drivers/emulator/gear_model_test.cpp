@@ -4,15 +4,15 @@
 // knee of drives.yaml: N = 16 x 2 pi x 12 / 10 = 120.637, eta = 0.81 x 0.9 = 0.729,
 // J_r = (99.5 + 15) gcm^2 x N^2 = 0.1666 kg m^2 at the joint.
 
-#include "drivers/emulator/gear_model.h"
+#include <legbench/drivers/emulator/gear_model.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "bench/config/drive_data.h"
-#include "plant/drive_parameters.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/plant/drive_parameters.h>
 
 namespace legbench::emulator {
 namespace {

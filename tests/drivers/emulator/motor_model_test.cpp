@@ -5,7 +5,7 @@
 // The motor is the DCX 35 L 24 V of drives.yaml: k_M = 29.3 mNm/A, R = 0.346 ohm, L = 0.13 mH,
 // I_N = 4.26 A; peak limit 2 I_N = 8.52 A, over-current trip 1.5 x peak = 12.78 A.
 
-#include "drivers/emulator/motor_model.h"
+#include <legbench/drivers/emulator/motor_model.h>
 
 #include <gtest/gtest.h>
 
@@ -15,8 +15,8 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "bench/config/drive_data.h"
-#include "drivers/emulator/cascade_controller.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/drivers/emulator/cascade_controller.h>
 
 namespace legbench::emulator {
 namespace {

@@ -8,10 +8,10 @@
 #include <cmath>
 #include <cstdint>
 
-#include "drivers/cia402/drive_units.h"
-#include "drivers/emulator/drive_set_physics.h"
-#include "plant/hip_motion.h"
-#include "bench/config/drive_data.h"
+#include <legbench/drivers/cia402/drive_units.h>
+#include <legbench/drivers/emulator/drive_set_physics.h>
+#include <legbench/plant/hip_motion.h>
+#include <legbench/bench/config/drive_data.h>
 #include "tests/drivers/emulator/emulator_harness.h"
 #include "tests/support/allocation_counter.h"
 

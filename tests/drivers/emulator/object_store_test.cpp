@@ -1,14 +1,14 @@
 // The emulated drive's object dictionary over SDO, by frames through a real SdoClient: identity and
 // device objects, and every CiA 301 abort code the store answers with (ObjectStore, object_store.h).
 
-#include "drivers/emulator/object_store.h"
+#include <legbench/drivers/emulator/object_store.h>
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "drivers/canopen/object_dictionary.h"
-#include "drivers/cia402/objects.h"
+#include <legbench/drivers/canopen/object_dictionary.h>
+#include <legbench/drivers/cia402/objects.h>
 #include "tests/drivers/emulator/emulator_harness.h"
 
 namespace legbench::emulator {

@@ -11,9 +11,9 @@
 #include <iostream>
 #include <limits>
 
-#include "drivers/canopen/emcy.h"
-#include "drivers/cia402/objects.h"
-#include "drivers/emulator/drive_emulator.h"
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/cia402/objects.h>
+#include <legbench/drivers/emulator/drive_emulator.h>
 #include "tests/drivers/emulator/emulator_harness.h"
 
 namespace legbench::emulator {

@@ -9,7 +9,7 @@
 #include <array>
 #include <random>
 
-#include "drivers/canopen/sdo.h"
+#include <legbench/drivers/canopen/sdo.h>
 #include "tests/drivers/emulator/emulator_harness.h"
 
 namespace legbench::emulator {

@@ -1,6 +1,6 @@
 // The hip robot's scenario clock PDO: a golden frame, round trips within one unit, and frames that are
 // not it.
-#include "drivers/hip/hip_time_pdo.h"
+#include <legbench/drivers/hip/hip_time_pdo.h>
 
 #include <gtest/gtest.h>
 

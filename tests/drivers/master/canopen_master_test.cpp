@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "drivers/cia402/objects.h"
+#include <legbench/drivers/cia402/objects.h>
 #include "master_test_support.h"
 
 namespace legbench::master {

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "drivers/cia402/objects.h"
+#include <legbench/drivers/cia402/objects.h>
 #include "master_test_support.h"
 
 namespace legbench::master {

@@ -5,11 +5,11 @@
 
 #include <sstream>
 
-#include "drivers/cia402/default_pdos.h"
-#include "drivers/master/bus_clock.h"
-#include "drivers/master/canopen_master.h"
-#include "drivers/master/cyclic_pdos.h"
-#include "drivers/master/master_event.h"
+#include <legbench/drivers/cia402/default_pdos.h>
+#include <legbench/drivers/master/bus_clock.h>
+#include <legbench/drivers/master/canopen_master.h>
+#include <legbench/drivers/master/cyclic_pdos.h>
+#include <legbench/drivers/master/master_event.h>
 #include "master_test_support.h"
 
 namespace legbench::master {

@@ -11,12 +11,12 @@
 #include <cstdio>
 #include <numbers>
 
-#include "bench/config/drive_data.h"
-#include "drivers/emulator/drive_emulator.h"
-#include "drivers/emulator/emulated_drive.h"
-#include "drivers/emulator/emulator_runner.h"
+#include <legbench/bench/config/drive_data.h>
+#include <legbench/drivers/emulator/drive_emulator.h>
+#include <legbench/drivers/emulator/emulated_drive.h>
+#include <legbench/drivers/emulator/emulator_runner.h>
 #include "master_test_support.h"
-#include "plant/newton_euler.h"
+#include <legbench/plant/newton_euler.h>
 
 namespace legbench::master {
 namespace {

@@ -18,10 +18,10 @@
 #include <thread>
 #include <vector>
 
-#include "drivers/can/virtual_bus.h"
-#include "drivers/can/virtual_hub.h"
-#include "drivers/master/canopen_master.h"
-#include "drivers/master/drive_control.h"
+#include <legbench/drivers/can/virtual_bus.h>
+#include <legbench/drivers/can/virtual_hub.h>
+#include <legbench/drivers/master/canopen_master.h>
+#include <legbench/drivers/master/drive_control.h>
 #include "test_slaves.h"
 
 namespace legbench::master::test {

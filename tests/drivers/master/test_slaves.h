@@ -25,18 +25,18 @@
 #include <thread>
 #include <vector>
 
-#include "drivers/can/virtual_bus.h"
-#include "drivers/canopen/emcy.h"
-#include "drivers/canopen/heartbeat.h"
-#include "drivers/canopen/nmt.h"
-#include "drivers/canopen/pdo.h"
-#include "drivers/canopen/sdo_server.h"
-#include "drivers/canopen/sync.h"
-#include "drivers/cia402/default_pdos.h"
-#include "drivers/cia402/homing.h"
-#include "drivers/cia402/modes.h"
-#include "drivers/cia402/objects.h"
-#include "drivers/cia402/state_machine.h"
+#include <legbench/drivers/can/virtual_bus.h>
+#include <legbench/drivers/canopen/emcy.h>
+#include <legbench/drivers/canopen/heartbeat.h>
+#include <legbench/drivers/canopen/nmt.h>
+#include <legbench/drivers/canopen/pdo.h>
+#include <legbench/drivers/canopen/sdo_server.h>
+#include <legbench/drivers/canopen/sync.h>
+#include <legbench/drivers/cia402/default_pdos.h>
+#include <legbench/drivers/cia402/homing.h>
+#include <legbench/drivers/cia402/modes.h>
+#include <legbench/drivers/cia402/objects.h>
+#include <legbench/drivers/cia402/state_machine.h>
 
 namespace legbench::master::test {
 

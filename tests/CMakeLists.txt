@@ -41,6 +41,8 @@ legbench_test_folder(run_tests bench/run legbench_bench)
 # The dashboard: its server, its feed and Foxglove over real WebSockets, and its page in headless Chromium.
 legbench_test_folder(dashboard_tests bench/dashboard legbench_bench legbench_web_test_support nlohmann_json::nlohmann_json)
 legbench_test_folder(timing_tests bench/timing legbench_timing)
+# The bench as a service: `legbench serve`, `submit`, `status` as real processes.
+legbench_test_folder(service_tests bench/service legbench_bench nlohmann_json::nlohmann_json)
 
 # The real-time run of the daemon: alone on the machine (RUN_SERIAL), as a bench runs.
 file(GLOB realtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/realtime/*_test.cpp)
@@ -122,6 +124,7 @@ if(LEGBENCH_BENCHMARKS)
   if(benchmark_sources)
     add_executable(legbench_benchmarks ${benchmark_sources})
     target_link_libraries(legbench_benchmarks PRIVATE legbench_bench benchmark::benchmark_main legbench_warnings)
+    target_include_directories(legbench_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})  # "tests/..." headers
   endif()
 endif()
 

@@ -27,6 +27,10 @@ set(sanitizers address,undefined)
 add_compile_options(-fsanitize=fuzzer-no-link,${sanitizers} -fno-sanitize-recover=all -fno-omit-frame-pointer
                     -O1 -gline-tables-only -Wall -Wextra -Wpedantic)
 include_directories(${LEGBENCH_ROOT})
+# The project's headers as <legbench/...> (the main build's include/legbench link, made here too).
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include)
+file(CREATE_LINK ${LEGBENCH_ROOT} ${PROJECT_BINARY_DIR}/include/legbench SYMBOLIC)
+include_directories(${PROJECT_BINARY_DIR}/include)
 
 # The parsers' own sources, grouped as the product's libraries group them.
 file(GLOB can_sources CONFIGURE_DEPENDS ${LEGBENCH_ROOT}/drivers/can/*.cpp)

@@ -2,7 +2,8 @@
 # here, so that plant/ stays free of file formats.
 file(GLOB legbench_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/config/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/service/*.cpp)
 list(FILTER legbench_bench_sources EXCLUDE REGEX "/main\\.cpp$|/config/data_paths\\.cpp$")
 
 # Where the data files are, from the executable's own location (bench/config/data_paths.h): a
@@ -36,6 +37,11 @@ target_link_libraries(legbench_bench PUBLIC legbench_master legbench_hip)
 # files, nothing to build), found like every data file by legbench_data_paths.
 find_package(Boost 1.74 REQUIRED)
 target_link_libraries(legbench_bench PRIVATE Boost::headers)
+# `legbench serve`: its DDS topics (the generated types) and systemd's notify protocol (libsystemd).
+find_package(CycloneDDS REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+target_link_libraries(legbench_bench PRIVATE legbench_idl CycloneDDS::ddsc PkgConfig::LIBSYSTEMD)
 target_link_libraries(legbench_bench PUBLIC legbench_data_paths)
 target_compile_definitions(legbench_bench PUBLIC LEGBENCH_VERSION="${PROJECT_VERSION}"
                            PRIVATE LEGBENCH_SIMBODY_VERSION="${Simbody_VERSION}")

@@ -172,14 +172,25 @@ LegParameterOverrides apply_leg_parameters(const std::string& file, const YAML::
   return overrides;
 }
 
-plant::LegParameters load_leg_overrides(const std::string& file, const plant::LegParameters& base,
-                                        const plant::DriveSet& drives) {
-  const YAML::Node root = load_yaml_file(file, file);
+namespace {
+plant::LegParameters apply_overrides(const std::string& file, const YAML::Node& root, const plant::LegParameters& base,
+                                     const plant::DriveSet& drives) {
   const YamlMap map(file, root, "", {"parameters"});
   if (!map.has("parameters")) fail_at(file, root, "parameters", "missing: the leg parameters to change (a map)");
   plant::LegParameters leg = base;
   (void)apply_leg_parameters(file, map.get("parameters"), "parameters", drives, leg);
   return leg;
+}
+}  // namespace
+
+plant::LegParameters load_leg_overrides(const std::string& file, const plant::LegParameters& base,
+                                        const plant::DriveSet& drives) {
+  return apply_overrides(file, load_yaml_file(file, file), base, drives);
+}
+
+plant::LegParameters parse_leg_overrides(const std::string& text, const std::string& display_name,
+                                         const plant::LegParameters& base, const plant::DriveSet& drives) {
+  return apply_overrides(display_name, parse_yaml(text, display_name), base, drives);
 }
 
 }  // namespace legbench::config

@@ -41,5 +41,8 @@ LegParameterOverrides apply_leg_parameters(const std::string& file, const YAML::
 // the file, line and key.
 plant::LegParameters load_leg_overrides(const std::string& file, const plant::LegParameters& base,
                                         const plant::DriveSet& drives);
+// The same from the file's text (a run request carries it): errors name `display_name`.
+plant::LegParameters parse_leg_overrides(const std::string& text, const std::string& display_name,
+                                         const plant::LegParameters& base, const plant::DriveSet& drives);
 
 }  // namespace legbench::config

@@ -47,6 +47,9 @@ int main(int argc, char** argv) {
   register_dashboard_command(app, context);
   register_report_command(app, context);
   register_sweep_command(app, context);
+  register_serve_command(app, context);
+  register_submit_command(app, context);
+  register_status_command(app, context);
 
   try {
     app.parse(argc, argv);

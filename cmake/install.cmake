@@ -23,20 +23,22 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${legbench_share}
 # elsewhere gets them rewritten to its prefix at install time (the prefix of `cmake --install
 # --prefix`, or /usr under CPack), so the installed unit always starts the binary beside it.
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/bench/systemd/check-can-up DESTINATION lib/legbench)
-install(CODE "
-  set(prefix \"\${CMAKE_INSTALL_PREFIX}\")
-  file(READ \"${PROJECT_SOURCE_DIR}/bench/systemd/legbench-bench.service\" unit)
-  if(NOT prefix STREQUAL \"/usr\")
-    foreach(path bin/legbench lib/legbench/ share/doc/legbench/ share/legbench/)
-      string(REPLACE \"/usr/\${path}\" \"\${prefix}/\${path}\" unit \"\${unit}\")
-    endforeach()
-  endif()
-  set(dest \"\$ENV{DESTDIR}\${prefix}/${LEGBENCH_SYSTEMD_UNIT_DIR}\")
-  message(STATUS \"Installing: \${dest}/legbench-bench.service\")
-  file(MAKE_DIRECTORY \"\${dest}\")
-  file(WRITE \"\${dest}/legbench-bench.service\" \"\${unit}\")
-  file(CHMOD \"\${dest}/legbench-bench.service\" PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ)
-")
+foreach(unit_name legbench-bench.service legbench-serve.service)
+  install(CODE "
+    set(prefix \"\${CMAKE_INSTALL_PREFIX}\")
+    file(READ \"${PROJECT_SOURCE_DIR}/bench/systemd/${unit_name}\" unit)
+    if(NOT prefix STREQUAL \"/usr\")
+      foreach(path bin/legbench lib/legbench/ share/doc/legbench/ share/legbench/)
+        string(REPLACE \"/usr/\${path}\" \"\${prefix}/\${path}\" unit \"\${unit}\")
+      endforeach()
+    endif()
+    set(dest \"\$ENV{DESTDIR}\${prefix}/${LEGBENCH_SYSTEMD_UNIT_DIR}\")
+    message(STATUS \"Installing: \${dest}/${unit_name}\")
+    file(MAKE_DIRECTORY \"\${dest}\")
+    file(WRITE \"\${dest}/${unit_name}\" \"\${unit}\")
+    file(CHMOD \"\${dest}/${unit_name}\" PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ)
+  ")
+endforeach()
 
 # The manual pages the build wrote from --help (bench/CMakeLists.txt), when help2man was there.
 # Compressed as Debian policy asks (gzip -9n: no name or time in the header, the same bytes each time).

@@ -36,5 +36,10 @@ void register_dashboard_command(CLI::App& app, CommandContext& context);
 void register_report_command(CLI::App& app, CommandContext& context);
 // `legbench sweep` (sweep_command.cpp): a scenario's lockstep runs over combinations of its values, as one table.
 void register_sweep_command(CLI::App& app, CommandContext& context);
+// `legbench serve`, `submit`, `status` (serve_command.cpp, submit_command.cpp, status_command.cpp): the
+// bench as a service, its CI client, and its state (bench/service/).
+void register_serve_command(CLI::App& app, CommandContext& context);
+void register_submit_command(CLI::App& app, CommandContext& context);
+void register_status_command(CLI::App& app, CommandContext& context);
 
 }  // namespace legbench::commands

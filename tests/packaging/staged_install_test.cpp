@@ -49,7 +49,7 @@ TEST_F(StagedInstall, InstallsTheBinaryItsDataTheUnitTheManualAndTheDocs) {
   for (const char* file : {"bin/legbench", "share/legbench/web/index.html", "share/legbench/cyclonedds-loopback.xml",
                            "share/legbench/scenarios/acceptance_gait.yaml", "share/legbench/drives.yaml",
                            "share/legbench/bench.example.yaml", "lib/systemd/system/legbench-bench.service",
-                           "lib/legbench/check-can-up", "share/man/man1/legbench-run.1.gz",
+                           "lib/systemd/system/legbench-serve.service", "lib/legbench/check-can-up", "share/man/man1/legbench-run.1.gz",
                            "share/doc/legbench/README.md", "share/doc/legbench/docs/packaging.md",
                            "share/doc/legbench/copyright", "share/doc/legbench/changelog.Debian.gz"}) {
     EXPECT_TRUE(fs::is_regular_file(prefix() / file)) << file;
@@ -62,6 +62,9 @@ TEST_F(StagedInstall, InstallsTheBinaryItsDataTheUnitTheManualAndTheDocs) {
             std::string::npos)
       << unit;
   EXPECT_NE(unit.find("ExecStartPre=" + (prefix() / "lib/legbench/check-can-up").string()), std::string::npos) << unit;
+  const std::string serve_unit = read_file(prefix() / "lib/systemd/system/legbench-serve.service");
+  EXPECT_NE(serve_unit.find("ExecStart=" + (prefix() / "bin/legbench").string() + " serve "), std::string::npos) << serve_unit;
+  EXPECT_NE(serve_unit.find("Type=notify"), std::string::npos) << serve_unit;
 }
 
 TEST_F(StagedInstall, RunsItsAcceptanceGaitFromAnyDirectory) {

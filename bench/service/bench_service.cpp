@@ -288,8 +288,8 @@ class Service {
     }
   }
 
-  // After a run: drives that ended in Fault are reset where no person is needed; on a real bus (SocketCAN)
-  // the service refuses requests until the drive is seen out of Fault.
+  // At start and after each run: drives in Fault are reset where no person is needed; on a real bus
+  // (SocketCAN) the service refuses requests until the drive is seen out of Fault.
   void recover() {
     open_watch();
     if (!watch_) return;
@@ -299,7 +299,7 @@ class Service {
     if (options_.bench.bus.rfind("socketcan:", 0) == 0) {
       return set_state("fault", fault + ": clear it at the bench (legbench status shows when it is)");
     }
-    spdlog::warn("after the run: {}: fault reset", fault);
+    spdlog::warn("{}: fault reset", fault);
     watch_->reset_faults();
     watch_for(kRecoveryLook);
     fault = watch_->fault();
@@ -365,8 +365,7 @@ class Service {
   }
 
   void bench_thread() {
-    open_watch();
-    if (watch_) set_state("idle", "");
+    recover();  // a service started after one that died finds the drives as it left them
     for (;;) {
       std::optional<Pending> next;
       {

@@ -54,7 +54,11 @@ DriveWatch::DriveWatch(const config::BenchConfig& bench, const std::string& bus_
   master_->pre_operational_all();
   for (Drive& d : drives_) {
     master_->sdo_write_value(d.node, canopen::ObjectAddress{0x1017, 0x00}, static_cast<std::uint16_t>(kHeartbeatPeriod.count()),
-                             [this, &d](const master::SdoResult& r) { d.heartbeat_asked = r.ok; });
+                             [&d](const master::SdoResult& r) { d.heartbeat_asked = r.ok; });
+    // A drive still watching the master's heartbeat (1016h, set by the last run) would fault in the
+    // moment between this watch letting go of the bus and the next run's master taking it: between
+    // runs nothing moves, so it watches nothing (each run sets 1016h again).
+    master_->sdo_write_value(d.node, canopen::ObjectAddress{0x1016, 0x01}, std::uint32_t{0});
   }
   load_since_ = std::chrono::steady_clock::now();
   next_read_ = load_since_;

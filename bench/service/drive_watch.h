@@ -1,7 +1,7 @@
 #pragma once
 // DriveWatch: the drives between runs. Its own connection to the bus and a CANopen master that never
 // enables anything: it puts every node in NMT pre-operational, asks for a heartbeat every 100 ms
-// (1017h), keeps the master's own heartbeat going (a drive that watches it, 1016h, stays content),
+// (1017h), stops the drives watching the master's heartbeat (1016h:01 = 0; the next run sets it again),
 // and reads each drive's statusword (6041h) and winding temperature (3201h:02) by SDO every 2 s.
 // What it sees — NMT state, CiA 402 state, last EMCY, temperature, heartbeat age, bus state and load —
 // is the drives' part of BenchStatus; EMCYs, boot-ups and faults are events.

@@ -1,12 +1,16 @@
 #include "tests/support/background_process.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
@@ -55,6 +59,10 @@ void BackgroundProcess::terminate() const {
   if (pid_ > 0 && !exit_code_) ::kill(pid_, SIGTERM);
 }
 
+void BackgroundProcess::kill() const {
+  if (pid_ > 0 && !exit_code_) ::kill(pid_, SIGKILL);
+}
+
 std::optional<int> BackgroundProcess::wait_for_exit(std::chrono::milliseconds bound) {
   if (exit_code_) return exit_code_;
   if (pid_ <= 0) return std::nullopt;
@@ -74,8 +82,26 @@ std::string BackgroundProcess::out() const { return read_file(out_); }
 std::string BackgroundProcess::err() const { return read_file(err_); }
 
 std::uint32_t process_test_domain() {
+  // Held for the life of this test process: ctest runs tests of other processes at the same time, and
+  // two services (or a service and a "nobody answers" test) on one domain would hear each other. A
+  // lock file per domain makes the choice unique across processes; with all 32 taken, pid-based.
+  static std::mutex mutex;
+  static std::vector<int> held;
+  const std::lock_guard lock(mutex);
   static std::atomic<std::uint32_t> counter{0};
-  return 201 + (static_cast<std::uint32_t>(::getpid()) * 3 + counter.fetch_add(1)) % 32;
+  const std::uint32_t start = (static_cast<std::uint32_t>(::getpid()) * 3 + counter.fetch_add(1)) % 32;
+  for (std::uint32_t i = 0; i < 32; ++i) {
+    const std::uint32_t domain = 201 + (start + i) % 32;
+    const std::string path = "/tmp/legbench-test-domain-" + std::to_string(domain) + ".lock";
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      held.push_back(fd);
+      return domain;
+    }
+    ::close(fd);
+  }
+  return 201 + start;
 }
 
 }  // namespace legbench::test

@@ -29,6 +29,8 @@ class BackgroundProcess {
   bool wait_for_output(const std::string& text, std::chrono::milliseconds bound);
   // SIGTERM (the shell execs the command, so it gets it itself).
   void terminate() const;
+  // SIGKILL: the process dies at once, with no chance to clean up (a crash, `kill -9`).
+  void kill() const;
   // Its exit code once it ended within `bound` (-1: killed by a signal); nullopt otherwise.
   std::optional<int> wait_for_exit(std::chrono::milliseconds bound);
   std::string out() const;

@@ -234,5 +234,28 @@ TEST(BenchService, TellsSystemdItIsReadyItsStatusAndItsWatchdog) {
   ::unlink(path.c_str());
 }
 
+// A service killed during a run (kill -9: no safe stop, no clean-up): a service started again brings its
+// drives up afresh and the next request passes.
+TEST(BenchService, ARestartedServiceRunsAgainAfterBeingKilledDuringARun) {
+  const test::TestDirectory dir("service_kill_");
+  const std::uint32_t domain = test::process_test_domain();
+  {
+    Service service(dir.dir(), domain, "", "serve_killed");
+    ASSERT_TRUE(service.wait_until_idle()) << service.process().err();
+    BackgroundProcess running(cli() + " submit " + scenario("acceptance_gait.yaml") + " --cycles 200" + service.submit_args() +
+                                  " --timeout 60",
+                              dir.dir(), "running");
+    ASSERT_TRUE(running.wait_for_output("started", 120000ms)) << running.err();
+    service.process().kill();
+    EXPECT_EQ(service.process().wait_for_exit(60000ms), -1);
+    running.kill();  // it would wait for the lost service's lease to end; what it says then is not this test's
+  }
+  Service again(dir.dir(), domain, "", "serve_again");
+  ASSERT_TRUE(again.wait_until_idle()) << again.process().err();
+  const CliRun pass = submit(again, scenario("acceptance_gait.yaml") + " --lockstep --cycles 1", dir.dir());
+  EXPECT_EQ(pass.exit_code, 0) << pass.err << pass.out;
+}
+
+
 }  // namespace
 }  // namespace legbench

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   register_serve_command(app, context);
   register_submit_command(app, context);
   register_status_command(app, context);
+  register_arm_command(app, context);
 
   try {
     app.parse(argc, argv);

@@ -41,5 +41,7 @@ void register_sweep_command(CLI::App& app, CommandContext& context);
 void register_serve_command(CLI::App& app, CommandContext& context);
 void register_submit_command(CLI::App& app, CommandContext& context);
 void register_status_command(CLI::App& app, CommandContext& context);
+// `legbench arm` (arm_command.cpp): an operator on the bench host arms a requested run.
+void register_arm_command(CLI::App& app, CommandContext& context);
 
 }  // namespace legbench::commands

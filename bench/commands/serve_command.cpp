@@ -12,6 +12,7 @@
 #include <legbench/bench/config/config_error.h>
 #include <legbench/bench/config/data_paths.h>
 #include <legbench/bench/engine/bench_name.h>
+#include <legbench/bench/service/arm_socket.h>
 #include <legbench/bench/service/bench_service.h>
 #include <legbench/bench/service/systemd_notify.h>
 
@@ -26,6 +27,9 @@ struct ServeOptions {
   std::string out = "runs";
   bool insecure = false;
   std::string idle_scenario;
+  bool require_arm = false;
+  std::string arm_socket;
+  std::string arm_group;
 };
 
 int serve(const ServeOptions& o) {
@@ -50,6 +54,10 @@ int serve(const ServeOptions& o) {
                                 "give --idle-scenario FILE");
     }
   }
+  // A real bench moves a real leg: each requested run waits for an operator on the bench host.
+  options.require_arm = real_bus || o.require_arm;
+  options.arm_socket = o.arm_socket.empty() ? service::default_arm_socket() : o.arm_socket;
+  options.arm_group = o.arm_group;
   options.notify = [](std::string_view message) { service::systemd_notify(message); };
   options.watchdog_interval = service::systemd_watchdog_interval();
   spdlog::info("serving bench {} on {} (DDS domain {}), runs under {}{}", options.bench.bench,
@@ -82,6 +90,14 @@ void register_serve_command(CLI::App& app, CommandContext& context) {
                         "Embedded emulator: the scenario whose start pose the emulated leg stands in between runs "
                         "(default: the shipped acceptance gait)")
       ->type_name("SCENARIO.yaml");
+  serve_app->add_flag("--require-arm", options->require_arm,
+                      "Every requested run waits until an operator arms it on this host (`legbench arm REQUEST_ID`); "
+                      "always so on a real bus (socketcan:)");
+  serve_app->add_option("--arm-socket", options->arm_socket,
+                        "The arm socket (default /run/legbench/arm.sock as root, else /tmp/legbench-arm-UID.sock)")
+      ->type_name("PATH");
+  serve_app->add_option("--arm-group", options->arm_group, "The group whose members may arm a run (default: the service's own)")
+      ->type_name("GROUP");
   serve_app->footer(
       "Examples:\n"
       "  legbench serve --domain 7 --out /tmp/runs\n"

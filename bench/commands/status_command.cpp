@@ -46,7 +46,7 @@ void print(const service::BenchStatusMessage& s) {
   } else {
     std::printf("  queue:\n");
     for (const service::QueuedRequestState& q : s.queue) {
-      std::printf("    %s  %s  %s\n", q.request_id.c_str(), q.requester.c_str(), q.scenario.c_str());
+      std::printf("    %s  %s  %s  %s\n", q.request_id.c_str(), q.state.c_str(), q.requester.c_str(), q.scenario.c_str());
     }
   }
 }

@@ -122,7 +122,8 @@ int submit(const SubmitOptions& o) {
       switch (reply.kind) {
         case service::ReplyKind::accepted:
           accepted = true;
-          progress.line(fmt::format("request {} accepted, queue position {}", request.request_id, reply.queue_position));
+          progress.line(fmt::format("request {} accepted, queue position {}{}", request.request_id, reply.queue_position,
+                                    reply.reason.empty() ? "" : "; " + reply.reason));
           break;
         case service::ReplyKind::refused:
           std::fprintf(stderr, "legbench submit: refused: %s\n", reply.reason.c_str());

@@ -6,6 +6,7 @@
 #include <poll.h>
 
 #include <condition_variable>
+#include <algorithm>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -24,6 +25,7 @@
 #include <legbench/bench/config/yaml_location.h>
 #include <legbench/bench/engine/run_engine.h>
 #include <legbench/bench/run/embedded_bench.h>
+#include <legbench/bench/service/arm_socket.h>
 #include <legbench/bench/service/drive_watch.h>
 #include <legbench/bench/service/service_dds.h>
 #include <legbench/drivers/can/bus_error.h>
@@ -41,6 +43,9 @@ constexpr auto kRecoveryLook = DriveWatch::kReadPeriod + 500ms;
 struct Pending {
   RunRequestMessage request;
   std::unique_ptr<engine::RunEngine> engine;
+  bool needs_arm = false;
+  std::optional<Clock::time_point> armed_at;
+  std::string armed_by;
 };
 
 class Service {
@@ -52,6 +57,10 @@ class Service {
       const std::string text = config::read_config_file(options_.idle_scenario, options_.idle_scenario);
       idle_scenario_ = config::parse_scenario(text, options_.idle_scenario, config::default_drive_data());
     }
+    if (options_.require_arm) {
+      arm_socket_ = std::make_unique<ArmSocket>(options_.arm_socket, options_.arm_group);
+      spdlog::info("requested runs wait to be armed: legbench arm REQUEST_ID --socket {}", options_.arm_socket);
+    }
   }
 
   int run(int stop_fd) {
@@ -61,8 +70,13 @@ class Service {
     std::uint64_t published_version = ~std::uint64_t{0};
     bool said_ready = false;
     for (;;) {
-      pollfd fd{stop_fd, POLLIN, 0};
-      if (::poll(&fd, 1, 20) > 0) break;
+      pollfd fds[2] = {{stop_fd, POLLIN, 0}, {arm_socket_ ? arm_socket_->fd() : -1, POLLIN, 0}};
+      if (::poll(fds, 2, 20) > 0) {
+        if (fds[0].revents != 0) break;
+        if (fds[1].revents != 0) {
+          arm_socket_->serve_one([this](const std::string& id, const std::string& who) { return arm(id, who); });
+        }
+      }
       for (RunRequestMessage& r : dds_.take_requests()) take_request(std::move(r));
       for (const RunCancelMessage& c : dds_.take_cancels()) take_cancel(c);
       const auto now = Clock::now();
@@ -167,10 +181,14 @@ class Service {
     RunReplyMessage accepted;
     accepted.request_id = r.request_id;
     accepted.kind = ReplyKind::accepted;
+    if (options_.require_arm) {
+      accepted.reason = fmt::format("waiting to be armed: `legbench arm {}` on the bench host (an arm lasts {} s)", r.request_id,
+                                    options_.arm_lifetime.count());
+    }
     {
       const std::lock_guard lock(mutex_);
       accepted.queue_position = static_cast<std::uint32_t>(queue_.size() + (running_request_.empty() ? 0 : 1));
-      queue_.push_back({std::move(r), std::move(engine)});
+      queue_.push_back({std::move(r), std::move(engine), options_.require_arm, std::nullopt, {}});
       ++version_;
     }
     reply(std::move(accepted));
@@ -194,6 +212,27 @@ class Service {
     }
   }
 
+  // An operator's arm (the arm socket): "" when armed, else why not.
+  std::string arm(const std::string& request_id, const std::string& who) {
+    {
+      const std::lock_guard lock(mutex_);
+      auto it = std::find_if(queue_.begin(), queue_.end(), [&](const Pending& p) { return p.request.request_id == request_id; });
+      if (it == queue_.end()) return "no request " + request_id + " is waiting";
+      if (!it->needs_arm) return "request " + request_id + " needs no arm";
+      it->armed_at = Clock::now();
+      it->armed_by = who;
+      ++version_;
+    }
+    spdlog::info("request {}: armed by {}", request_id, who);
+    wake_.notify_all();
+    return {};
+  }
+
+  static std::string queue_state(const Pending& p) {
+    if (!p.needs_arm) return "waiting";
+    return p.armed_at ? "armed" : "armed?";
+  }
+
   void publish_status() {
     BenchStatusMessage s;
     {
@@ -204,7 +243,9 @@ class Service {
       s.drives = drives_;
       s.bus_state = bus_state_;
       s.bus_load = bus_load_;
-      for (const Pending& p : queue_) s.queue.push_back({p.request.request_id, p.request.requester, p.request.scenario_name});
+      for (const Pending& p : queue_) {
+        s.queue.push_back({p.request.request_id, p.request.requester, p.request.scenario_name, queue_state(p)});
+      }
       s.runs_done = runs_done_;
     }
     s.bench = options_.bench.bench;
@@ -364,6 +405,26 @@ class Service {
     remember_finished(id);
   }
 
+  // The first request in the queue that may run now (with mutex_ held): on a bench that needs an arm,
+  // the first armed one; arms older than their lifetime lapse here.
+  std::optional<Pending> take_ready() {
+    const auto now = Clock::now();
+    for (auto it = queue_.begin(); it != queue_.end(); ++it) {
+      if (it->armed_at && now - *it->armed_at > options_.arm_lifetime) {
+        spdlog::warn("request {}: the arm by {} lapsed unused after {} s", it->request.request_id, it->armed_by,
+                     options_.arm_lifetime.count());
+        it->armed_at.reset();
+        ++version_;
+      }
+      if (it->needs_arm && !it->armed_at) continue;
+      Pending ready = std::move(*it);
+      queue_.erase(it);
+      ++version_;
+      return ready;
+    }
+    return std::nullopt;
+  }
+
   void bench_thread() {
     recover();  // a service started after one that died finds the drives as it left them
     for (;;) {
@@ -371,11 +432,7 @@ class Service {
       {
         std::unique_lock lock(mutex_);
         if (stopping_) break;
-        if (!queue_.empty() && state_ != "fault") {
-          next = std::move(queue_.front());
-          queue_.pop_front();
-          ++version_;
-        }
+        if (state_ != "fault") next = take_ready();
       }
       if (next) {
         run_one(std::move(*next));
@@ -419,6 +476,7 @@ class Service {
   ServiceDds dds_;
   std::string event_run_id_;
   std::optional<config::Scenario> idle_scenario_;
+  std::unique_ptr<ArmSocket> arm_socket_;
   std::thread bench_thread_;
 
   // The bench thread's own.

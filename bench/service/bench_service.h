@@ -26,6 +26,12 @@ struct ServiceOptions {
   std::function<void(std::string_view)> notify;
   std::chrono::microseconds watchdog_interval{0};  // 0: no WATCHDOG=1
   std::chrono::milliseconds status_period{1000};
+  // Operator arm (a real bench): a requested run waits until an operator arms it on the bench host
+  // through the arm socket (arm_socket.h); an arm not used within arm_lifetime lapses.
+  bool require_arm = false;
+  std::string arm_socket;
+  std::string arm_group;
+  std::chrono::seconds arm_lifetime{60};
 };
 
 // Runs until `stop_fd` (a signalfd, or any fd that becomes readable) is readable; returns the exit code.

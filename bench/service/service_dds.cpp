@@ -210,7 +210,7 @@ bool ServiceDds::write(const BenchStatusMessage& s) {
   }
   std::vector<legbench_msg_QueuedRequest> queue;
   for (const QueuedRequestState& q : s.queue) {
-    queue.push_back({writable(q.request_id), writable(q.requester), writable(q.scenario)});
+    queue.push_back({writable(q.request_id), writable(q.requester), writable(q.scenario), writable(q.state)});
   }
   msg.queue._maximum = msg.queue._length = static_cast<std::uint32_t>(queue.size());
   msg.queue._buffer = queue.data();
@@ -301,7 +301,8 @@ std::vector<BenchStatusMessage> ServiceDds::take_status() {
     }
     for (std::uint32_t i = 0; i < m.queue._length && i < 1000; ++i) {
       const legbench_msg_QueuedRequest& q = m.queue._buffer[i];
-      s.queue.push_back({text(q.request_id, kMaxIdBytes + 1), text(q.requester, kMaxIdBytes + 1), text(q.scenario, 256)});
+      s.queue.push_back({text(q.request_id, kMaxIdBytes + 1), text(q.requester, kMaxIdBytes + 1), text(q.scenario, 256),
+                         text(q.state, 64)});
     }
     s.wall_time_ns = m.wall_time_ns;
     s.runs_done = m.runs_done;

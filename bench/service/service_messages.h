@@ -57,6 +57,7 @@ struct QueuedRequestState {
   std::string request_id;
   std::string requester;
   std::string scenario;
+  std::string state;  // waiting, armed?, armed
 };
 
 struct BenchStatusMessage {

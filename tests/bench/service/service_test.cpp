@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
 
@@ -256,6 +257,48 @@ TEST(BenchService, ARestartedServiceRunsAgainAfterBeingKilledDuringARun) {
   EXPECT_EQ(pass.exit_code, 0) << pass.err << pass.out;
 }
 
+
+// Operator arm (a real bench needs it; --require-arm asks for it on the emulated one): a requested run
+// waits, "armed?" in the queue, until `legbench arm ID` on the bench host through the arm socket.
+TEST(BenchService, ARequestedRunWaitsUntilAnOperatorArmsIt) {
+  const test::TestDirectory dir("service_arm_");
+  const std::uint32_t domain = test::process_test_domain();
+  const std::string socket = (dir.dir() / "arm.sock").string();
+  BackgroundProcess service(cli() + " serve --require-arm --arm-socket " + shell_quote(socket) + " --domain " +
+                                std::to_string(domain) + " --out " + shell_quote((dir.dir() / "runs").string()),
+                            dir.dir(), "serve");
+  ASSERT_TRUE(service.wait_for_output("bench idle", 60000ms)) << service.err();
+  struct stat info {};
+  ASSERT_EQ(::stat(socket.c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0660u);  // only its owner and group may connect
+
+  BackgroundProcess waiting(cli() + " submit " + scenario("acceptance_gait.yaml") + " --lockstep --cycles 1 --domain " +
+                                std::to_string(domain) + " --timeout 60",
+                            dir.dir(), "submit");
+  ASSERT_TRUE(waiting.wait_for_output("waiting to be armed", 60000ms)) << waiting.err();
+  const CliRun status = test::run_command(cli() + " status --domain " + std::to_string(domain), dir.dir());
+  EXPECT_NE(status.out.find("armed?"), std::string::npos) << status.out;
+  std::this_thread::sleep_for(500ms);
+  EXPECT_FALSE(waiting.wait_for_exit(0ms).has_value());  // not started without an arm
+  EXPECT_TRUE(summaries(dir.dir() / "runs").empty());
+
+  const CliRun wrong = test::run_command(cli() + " arm no-such-request --socket " + shell_quote(socket), dir.dir());
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_NE(wrong.err.find("no request no-such-request is waiting"), std::string::npos) << wrong.err;
+
+  // The request's id, as the queue lists it.
+  const std::string marker = "request ";
+  const std::string err = waiting.err();
+  const std::size_t at = err.find(marker);
+  ASSERT_NE(at, std::string::npos) << err;
+  const std::string id = err.substr(at + marker.size(), err.find(' ', at + marker.size()) - at - marker.size());
+  const CliRun armed = test::run_command(cli() + " arm " + shell_quote(id) + " --socket " + shell_quote(socket), dir.dir());
+  EXPECT_EQ(armed.exit_code, 0) << armed.err;
+  EXPECT_EQ(waiting.wait_for_exit(120000ms), 0) << waiting.err();
+  EXPECT_NE(service.err().find("armed by"), std::string::npos) << service.err();
+  service.terminate();
+  EXPECT_EQ(service.wait_for_exit(60000ms), 0);
+}
 
 }  // namespace
 }  // namespace legbench

@@ -122,6 +122,7 @@ if(LEGBENCH_BENCHMARKS)
   if(benchmark_sources)
     add_executable(legbench_benchmarks ${benchmark_sources})
     target_link_libraries(legbench_benchmarks PRIVATE legbench_bench benchmark::benchmark_main legbench_warnings)
+    target_include_directories(legbench_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})  # "tests/drivers/master/..."
   endif()
 endif()
 

@@ -3,7 +3,9 @@
 file(GLOB legbench_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/config/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/*.cpp)
-list(FILTER legbench_bench_sources EXCLUDE REGEX "/main\\.cpp$|/config/data_paths\\.cpp$")
+# bench/config's libraries (config/CMakeLists.txt) and data_paths below are not part of it.
+list(FILTER legbench_bench_sources EXCLUDE REGEX
+     "/main\\.cpp$|/config/(data_paths|input_file|text_checks|yaml_location|drive_data|drive_data_units)\\.cpp$")
 
 # Where the data files are, from the executable's own location (bench/config/data_paths.h): a
 # library of its own because telemetry needs it too and sits below legbench_bench.
@@ -11,22 +13,15 @@ add_library(legbench_data_paths STATIC config/data_paths.cpp)
 target_include_directories(legbench_data_paths PUBLIC $<BUILD_INTERFACE:${LEGBENCH_INCLUDE_ROOT}>)
 target_link_libraries(legbench_data_paths PRIVATE legbench_warnings)
 
-# The drive data file is compiled into the binary, so the CLI works from any directory.
-set(drive_data_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_drive_data.cpp)
-file(READ ${PROJECT_SOURCE_DIR}/plant/params/drives.yaml drive_yaml)
-file(CONFIGURE OUTPUT ${drive_data_cpp} CONTENT
-"// Generated from plant/params/drives.yaml by bench/CMakeLists.txt. Do not edit.
-namespace legbench::config { extern const char* const kEmbeddedDriveData; const char* const kEmbeddedDriveData = R\"legbench_yaml(@drive_yaml@)legbench_yaml\"; }
-" @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/plant/params/drives.yaml)
+add_subdirectory(config)
 
 add_subdirectory(timing)
 
 add_subdirectory(telemetry)
 
-add_library(legbench_bench STATIC ${legbench_bench_sources} ${drive_data_cpp})
+add_library(legbench_bench STATIC ${legbench_bench_sources})
 target_include_directories(legbench_bench PUBLIC $<BUILD_INTERFACE:${LEGBENCH_INCLUDE_ROOT}>)
-target_link_libraries(legbench_bench PUBLIC legbench_plant legbench_can legbench_cia402 legbench_timing yaml-cpp spdlog::spdlog CLI11::CLI11
+target_link_libraries(legbench_bench PUBLIC legbench_plant legbench_drive_data legbench_can legbench_cia402 legbench_timing yaml-cpp spdlog::spdlog CLI11::CLI11
                       nlohmann_json::nlohmann_json legbench_telemetry PRIVATE legbench_warnings)
 # `legbench emulate` runs the drive emulator (drivers/emulator).
 target_link_libraries(legbench_bench PUBLIC legbench_emulator)

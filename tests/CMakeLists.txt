@@ -49,48 +49,36 @@ add_dependencies(realtime_tests legbench_cli)
 target_link_libraries(realtime_tests PRIVATE legbench_test_support GTest::gtest_main nlohmann_json::nlohmann_json legbench_warnings)
 gtest_discover_tests(realtime_tests DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                      PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
-if(TARGET legbench_can)
-  legbench_test_folder(can_tests drivers/can legbench_can)
+legbench_test_folder(can_tests drivers/can legbench_can)
 
-  # SocketCAN against a real kernel CAN stack (vcan0). Its own executable, not part of can_tests:
-  # it needs AF_CAN, which it gets in a throw-away VM (vcan-vm) where the host has none.
-  add_executable(socketcan_test drivers/can/socketcan_vcan_main.cpp)
-  target_link_libraries(socketcan_test PRIVATE legbench_can legbench_test_support GTest::gtest legbench_warnings)
-  # Beside the source tree only (../shared/tools), or on PATH: never a machine path.
-  find_program(VCAN_VM vcan-vm HINTS ${PROJECT_SOURCE_DIR}/../shared/tools)
-  if(VCAN_VM)
-    add_test(NAME socketcan_vcan
-             COMMAND ${VCAN_VM} --prefer-host --ifaces vcan0 --timeout 240 --
-                     $<TARGET_FILE:socketcan_test> --gtest_brief=1)
-    # CTest's timeout above vcan-vm's, so that vcan-vm times out first and says so.
-    set_tests_properties(socketcan_vcan PROPERTIES TIMEOUT 300 LABELS socketcan)
-  else()
-    message(WARNING "vcan-vm not found: the SocketCAN test runs only where vcan0 exists on the host")
-    # Runs on the host when it has vcan0; otherwise prints "SKIPPED: no vcan and no vcan-vm".
-    add_test(NAME socketcan_vcan COMMAND $<TARGET_FILE:socketcan_test> --skip-without-vcan --gtest_brief=1)
-    set_tests_properties(socketcan_vcan PROPERTIES TIMEOUT 300 LABELS socketcan SKIP_RETURN_CODE 77)
-  endif()
+# SocketCAN against a real kernel CAN stack (vcan0). Its own executable, not part of can_tests:
+# it needs AF_CAN, which it gets in a throw-away VM (vcan-vm) where the host has none.
+add_executable(socketcan_test drivers/can/socketcan_vcan_main.cpp)
+target_link_libraries(socketcan_test PRIVATE legbench_can legbench_test_support GTest::gtest legbench_warnings)
+# Beside the source tree only (../shared/tools), or on PATH: never a machine path.
+find_program(VCAN_VM vcan-vm HINTS ${PROJECT_SOURCE_DIR}/../shared/tools)
+if(VCAN_VM)
+  add_test(NAME socketcan_vcan
+           COMMAND ${VCAN_VM} --prefer-host --ifaces vcan0 --timeout 240 --
+                   $<TARGET_FILE:socketcan_test> --gtest_brief=1)
+  # CTest's timeout above vcan-vm's, so that vcan-vm times out first and says so.
+  set_tests_properties(socketcan_vcan PROPERTIES TIMEOUT 300 LABELS socketcan)
+else()
+  message(WARNING "vcan-vm not found: the SocketCAN test runs only where vcan0 exists on the host")
+  # Runs on the host when it has vcan0; otherwise prints "SKIPPED: no vcan and no vcan-vm".
+  add_test(NAME socketcan_vcan COMMAND $<TARGET_FILE:socketcan_test> --skip-without-vcan --gtest_brief=1)
+  set_tests_properties(socketcan_vcan PROPERTIES TIMEOUT 300 LABELS socketcan SKIP_RETURN_CODE 77)
 endif()
 
-if(TARGET legbench_canopen)
-  legbench_test_folder(canopen_tests drivers/canopen legbench_canopen)
-endif()
-if(TARGET legbench_cia402)
-  legbench_test_folder(cia402_tests drivers/cia402 legbench_cia402)
-endif()
-if(TARGET legbench_emulator)
-  # legbench_bench for the drive data (config::default_drive_data(): plant/params/drives.yaml, built in).
-  legbench_test_folder(emulator_tests drivers/emulator legbench_emulator legbench_bench)
-endif()
+legbench_test_folder(canopen_tests drivers/canopen legbench_canopen)
+legbench_test_folder(cia402_tests drivers/cia402 legbench_cia402)
+# The drive data (plant/params/drives.yaml, built in: config::default_drive_data()) and its drive units.
+legbench_test_folder(drive_data_tests bench/config legbench_drive_data)
+legbench_test_folder(emulator_tests drivers/emulator legbench_emulator legbench_drive_data)
 # The master's tests include the integration with the drive emulator (master_emulator_test.cpp),
-# hence the emulator and the drive data (bench/config) in the link.
-if(TARGET legbench_master AND TARGET legbench_emulator)
-  legbench_test_folder(master_tests drivers/master legbench_master legbench_emulator legbench_bench)
-endif()
-
-if(TARGET legbench_hip)
-  legbench_test_folder(hip_tests drivers/hip legbench_hip)
-endif()
+# hence the emulator and the drive data in the link.
+legbench_test_folder(master_tests drivers/master legbench_master legbench_emulator legbench_drive_data)
+legbench_test_folder(hip_tests drivers/hip legbench_hip)
 
 legbench_test_folder(idl_tests idl legbench_idl)
 
@@ -126,15 +114,6 @@ if(LEGBENCH_BENCHMARKS)
   endif()
 endif()
 
-# The CAN benchmarks (can_benchmark.cpp) need the CAN library.
-if(TARGET legbench_can AND TARGET legbench_benchmarks)
-  target_link_libraries(legbench_benchmarks PRIVATE legbench_can)
-endif()
-
-# The master benchmarks (master_benchmark.cpp) need the master library.
-if(TARGET legbench_master AND TARGET legbench_benchmarks)
-  target_link_libraries(legbench_benchmarks PRIVATE legbench_master)
-endif()
 
 # A CiA 402 slave legbench did not write (tests/support/independent_cia402_slave.h): its own object
 # dictionary, SDO server, NMT, PDOs and state machine on the CAN frame type and the hub's client only,

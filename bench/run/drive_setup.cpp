@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdint>
 
+#include <legbench/bench/config/drive_data_units.h>
 #include <legbench/bench/run/drive_profile.h>
 #include <legbench/bench/run/mode_control.h>
 #include <legbench/bench/run/supervisor.h>
@@ -64,7 +65,7 @@ master::MasterConfig master_config(const config::BenchConfig& bench, const confi
 master::DriveConfig drive_config(const config::BenchConfig& bench, const config::ControlScenario& control, int joint) {
   const plant::DriveParameters& drive = bench.drives[joint];
   master::DriveConfig config;
-  config.units = cia402::make_drive_units(drive);
+  config.units = config::drive_units(drive);
   config.mode = cia402_mode(control.modes[joint]);
   // 6072h: what the gearhead may take for short peaks (its intermittent torque at the output, at the
   // joint through the linkage, kinematic as the drive's units are), written in every mode so that a

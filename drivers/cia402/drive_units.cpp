@@ -10,7 +10,7 @@ namespace legbench::cia402 {
 
 namespace {
 
-void require_positive(const plant::DriveParameters& drive, const char* field, double value) {
+void require_positive(const DriveTrainNumbers& drive, const char* field, double value) {
   if (std::isfinite(value) && value > 0.0) return;
   std::ostringstream message;
   message << "drive '" << drive.joint << "': " << field << " must be a positive number (got " << value
@@ -20,11 +20,11 @@ void require_positive(const plant::DriveParameters& drive, const char* field, do
 
 }  // namespace
 
-DriveUnits make_drive_units(const plant::DriveParameters& drive, std::int32_t home_offset_increments) {
+DriveUnits make_drive_units(const DriveTrainNumbers& drive, std::int32_t home_offset_increments) {
   DriveUnits units;
-  units.increments_per_motor_turn = static_cast<double>(drive.encoder.quadrature_counts_per_turn);
-  units.total_ratio = plant::total_ratio(drive);
-  units.rated_torque_Nm = drive.motor.nominal_torque_Nm;
+  units.increments_per_motor_turn = drive.quadrature_counts_per_motor_turn;
+  units.total_ratio = drive.total_ratio;
+  units.rated_torque_Nm = drive.rated_torque_Nm;
   units.home_offset_increments = home_offset_increments;
   require_positive(drive, "encoder.quadrature_counts_per_turn", units.increments_per_motor_turn);
   require_positive(drive, "total ratio (gearhead x linkage)", units.total_ratio);

@@ -1,8 +1,10 @@
 #pragma once
 // THE conversion between joint quantities in SI units and the units of an EPOS4-class drive, shared by
 // the master (set-points out, actual values in) and the drive emulator (which must answer in the same
-// units), so that both sides round the same way. Built once from plant::DriveParameters
-// (make_drive_units); every conversion is then a pure, constexpr, allocation-free function.
+// units), so that both sides round the same way. Built once from a drive train's numbers
+// (DriveTrainNumbers, make_drive_units: plain numbers, so that the profile knows no plant model;
+// bench/config/drive_data_units.h fills them from plant::DriveParameters); every conversion
+// is then a pure, constexpr, allocation-free function.
 //
 //   quantity   drive unit (objects)                          joint side   drive value
 //   position   increments at the motor (6064h 607Ah 30B0h)   rad          offset + q c N / (2 pi)
@@ -34,9 +36,8 @@
 #include <iosfwd>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <string_view>
-
-#include <legbench/plant/drive_parameters.h>
 
 namespace legbench::cia402 {
 
@@ -65,6 +66,14 @@ struct DriveUnits {
   constexpr double permille_per_joint_Nm() const { return kPerMille / (rated_torque_Nm * total_ratio); }
 };
 
+// What the drive units of one joint follow from.
+struct DriveTrainNumbers {
+  std::string joint;                              // names the drive in errors
+  double quadrature_counts_per_motor_turn = 0.0;  // 4 x encoder lines
+  double total_ratio = 0.0;                       // motor : joint speed ratio (gearhead x linkage)
+  double rated_torque_Nm = 0.0;                   // the motor's: 1000 per mille
+};
+
 // The drive units of a drive train: quadrature counts per turn, total ratio and, as the rated torque,
 // the motor's nominal (max. continuous) torque from drives.yaml. A real drive reports its own rated
 // torque in 6076h, which may differ (derived from torque constant x nominal current it would be
@@ -72,7 +81,7 @@ struct DriveUnits {
 // from the drive to convert exactly as it does.
 // Throws std::invalid_argument naming the joint, the field and the value when a factor is not a
 // positive finite number.
-DriveUnits make_drive_units(const plant::DriveParameters& drive, std::int32_t home_offset_increments = 0);
+DriveUnits make_drive_units(const DriveTrainNumbers& drive, std::int32_t home_offset_increments = 0);
 
 enum class ConversionStatus : std::uint8_t {
   in_range,      // rounded to nearest, within the type

@@ -51,7 +51,11 @@ AxisConfig make_axis_config(const plant::DriveParameters& drive, double joint_lo
     throw std::invalid_argument(message.str());
   }
   AxisConfig config;
-  config.units = cia402::make_drive_units(drive);
+  config.units = cia402::make_drive_units(
+      {.joint = drive.joint,
+       .quadrature_counts_per_motor_turn = static_cast<double>(drive.encoder.quadrature_counts_per_turn),
+       .total_ratio = plant::total_ratio(drive),
+       .rated_torque_Nm = drive.motor.nominal_torque_Nm});
   config.motor = make_motor_config(drive.motor, thermal, plant::output_current_limit_A(drive));
   config.gear = make_gear_train_config(drive);
   config.max_motor_speed_radps = plant::drive_speed_limit_radps(drive);

@@ -1,5 +1,6 @@
 #include <legbench/drivers/master/drive_control.h>
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>

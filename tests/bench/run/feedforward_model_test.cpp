@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/drive_data_units.h>
 #include <legbench/drivers/cia402/drive_units.h>
 #include <legbench/plant/newton_euler.h>
 
@@ -27,7 +28,7 @@ TEST(FeedforwardModel, TheSentTorqueAsksTheMotorForWhatTheTrainNeeds) {
   const plant::LegModel armature = plant::LegModel::build(bench::with_drive_armature({}, drives));
   EXPECT_TRUE(ff.joint_torque_Nm.isApprox(plant::newton_euler_torques(armature, reference.q, reference.qd, reference.qdd, hip)));
   for (int j = 0; j < plant::kJointCount; ++j) {
-    const cia402::DriveUnits units = cia402::make_drive_units(drives[j]);
+    const cia402::DriveUnits units = config::drive_units(drives[j]);
     const double motor = plant::motor_torque_Nm(drives[j], ff.joint_torque_Nm[j], reference.qd[j]);
     EXPECT_EQ(cia402::torque_to_drive(units, ff.drive_torque_Nm[j]).value, cia402::motor_torque_to_drive(units, motor).value);
   }

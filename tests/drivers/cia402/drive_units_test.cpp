@@ -21,8 +21,6 @@
 #include <stdexcept>
 #include <string>
 
-#include <legbench/plant/drive_parameters.h>
-
 namespace legbench::cia402 {
 
 template <class T>
@@ -32,31 +30,20 @@ void PrintTo(const Converted<T>& converted, std::ostream* out) {
 
 namespace {
 
-// The drive trains as drives.yaml describes them (only the numbers the conversion reads, plus the
-// efficiencies for the one test that contrasts them).
-plant::DriveParameters knee_drive() {
-  plant::DriveParameters drive;
-  drive.joint = "knee";
-  drive.motor.nominal_torque_Nm = 0.120;  // dcx35l_gb_kl_24v: nominal_torque_mNm 120
-  drive.gearhead.ratio = 16;              // gp42c_16
-  drive.gearhead.efficiency = 0.81;
-  drive.linkage.type = plant::LinkageType::ball_screw_lever;  // knee_ball_screw
-  drive.linkage.lead_m = 0.010;
-  drive.linkage.lever_arm_m = 0.012;
-  drive.linkage.efficiency = 0.9;
-  drive.encoder.counts_per_turn = 1024;  // enx16_easy_1024
-  drive.encoder.quadrature_counts_per_turn = 4096;
-  return drive;
+// The drive trains as drives.yaml describes them, in the numbers the conversion reads.
+// knee: 4096 quadrature counts, N = 16 x 2 pi x 12 / 10, DCX 35 L nominal torque 120 mNm.
+DriveTrainNumbers knee_drive() {
+  return {.joint = "knee",
+          .quadrature_counts_per_motor_turn = 4096,
+          .total_ratio = 16 * 2 * std::numbers::pi * 0.012 / 0.010,
+          .rated_torque_Nm = 0.120};
 }
 
-plant::DriveParameters ankle_ie_drive() {
-  plant::DriveParameters drive = knee_drive();
+// ankle_ie: GP40 15:1 and a 4:1 spur stage.
+DriveTrainNumbers ankle_ie_drive() {
+  DriveTrainNumbers drive = knee_drive();
   drive.joint = "ankle_ie";
-  drive.gearhead.ratio = 15;  // gp40_15
-  drive.linkage = {};
-  drive.linkage.type = plant::LinkageType::gear_stage;  // ankle_ie_spur
-  drive.linkage.ratio = 4;
-  drive.linkage.efficiency = 0.95;
+  drive.total_ratio = 15 * 4;
   return drive;
 }
 
@@ -74,7 +61,6 @@ TEST(DriveUnits, FactorsFromDrivesYaml) {
   EXPECT_NEAR(kKnee.increments_per_joint_rad(), 78643.2, 1e-6);
   EXPECT_NEAR(kKnee.velocity_units_per_joint_radps(), 1152.0, 1e-9);
   EXPECT_NEAR(1000.0 / kKnee.permille_per_joint_Nm(), 14.476458947741767, 1e-9);
-  EXPECT_DOUBLE_EQ(kKnee.increments_per_joint_rad(), plant::joint_counts_per_rad(knee_drive()));
 
   EXPECT_DOUBLE_EQ(kAnkleIe.total_ratio, 60.0);
   EXPECT_NEAR(kAnkleIe.increments_per_joint_rad(), 245760.0 / (2 * std::numbers::pi), 1e-9);
@@ -83,8 +69,8 @@ TEST(DriveUnits, FactorsFromDrivesYaml) {
 }
 
 TEST(DriveUnits, MakeDriveUnitsNamesTheBadField) {
-  plant::DriveParameters drive = knee_drive();
-  drive.encoder.quadrature_counts_per_turn = 0;
+  DriveTrainNumbers drive = knee_drive();
+  drive.quadrature_counts_per_motor_turn = 0;
   try {
     make_drive_units(drive);
     FAIL() << "no exception";
@@ -95,7 +81,7 @@ TEST(DriveUnits, MakeDriveUnitsNamesTheBadField) {
     EXPECT_NE(message.find("got 0"), std::string::npos) << message;
   }
   drive = knee_drive();
-  drive.motor.nominal_torque_Nm = std::numeric_limits<double>::quiet_NaN();
+  drive.rated_torque_Nm = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(make_drive_units(drive), std::invalid_argument);
 }
 
@@ -200,9 +186,6 @@ TEST(Velocity, KnownValues) {
   // (drives.yaml: "top joint speed 6.95 rad/s").
   EXPECT_NEAR(velocity_from_drive(kKnee, 8000), 6.9444444444, 1e-9);
   EXPECT_EQ(velocity_limit_to_drive(kKnee, 8000.0 / 1152.0), (Converted<std::uint32_t>{8000, kInRange}));
-  // The motor speed agrees with the plant's: rpm = motor rad/s x 60 / (2 pi).
-  EXPECT_NEAR(velocity_to_drive(kKnee, 3.3).value,
-              plant::motor_speed_radps(knee_drive(), 3.3) * 60 / (2 * std::numbers::pi), 0.5);
 }
 
 TEST(Velocity, FinerVelocityUnit) {
@@ -237,14 +220,6 @@ TEST(Torque, KnownValues) {
   EXPECT_EQ(motor_torque_to_drive(kKnee, 0.06), (Converted<std::int16_t>{500, kInRange}));
   EXPECT_NEAR(motor_torque_from_drive(kKnee, 250), 0.03, 1e-15);
   EXPECT_EQ(torque_limit_to_drive(kKnee, 14.476458947741767), (Converted<std::uint16_t>{1000, kInRange}));
-}
-
-// The conversion is kinematic; the drive train's efficiency belongs to the physics. 10 N m at the
-// knee, driving: the lossless motor torque is 10 / N = 82.9 mNm (691 per mille), the motor really
-// supplies 10 / (N x 0.81 x 0.9) = 113.7 mNm (948 per mille).
-TEST(Torque, EfficiencyIsNotPartOfTheConversion) {
-  EXPECT_EQ(torque_to_drive(kKnee, 10.0).value, 691);
-  EXPECT_EQ(motor_torque_to_drive(kKnee, plant::motor_torque_Nm(knee_drive(), 10.0, 1.0)).value, 948);
 }
 
 TEST(Torque, SaturatesAtTheEndsOfInteger16) {

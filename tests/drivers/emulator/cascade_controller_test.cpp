@@ -13,6 +13,7 @@
 #include <string>
 
 #include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/drive_data_units.h>
 #include <legbench/drivers/cia402/drive_units.h>
 
 namespace legbench::emulator {
@@ -106,7 +107,7 @@ TEST(PiController, ConditionalIntegration) {
 
 CascadeConfig knee_cascade() {
   CascadeConfig c;
-  c.units = cia402::make_drive_units(config::default_drive_data()[0]);
+  c.units = config::drive_units(config::default_drive_data()[0]);
   c.torque_constant_Nm_per_A = 0.0293;
   c.max_motor_speed_radps = plant::drive_speed_limit_radps(config::default_drive_data()[0]);
   c.gains.position_p_per_s = 100.0;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/drive_data_units.h>
 #include <legbench/drivers/canopen/emcy.h>
 #include <legbench/drivers/canopen/nmt.h>
 #include <legbench/drivers/canopen/pdo.h>
@@ -148,7 +149,7 @@ class Wire {
 struct SingleDrive {
   explicit SingleDrive(NodeId node = 5)
       : drive(EmulatedDriveConfig{.node = node,
-                                  .units = cia402::make_drive_units(config::default_drive_data()[0]),
+                                  .units = config::drive_units(config::default_drive_data()[0]),
                                   .rated_current_mA = 4260,
                                   .max_motor_speed = 8000,
                                   .following_error = {},

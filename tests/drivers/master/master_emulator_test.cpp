@@ -12,6 +12,7 @@
 #include <numbers>
 
 #include <legbench/bench/config/drive_data.h>
+#include <legbench/bench/config/drive_data_units.h>
 #include <legbench/drivers/emulator/drive_emulator.h>
 #include <legbench/drivers/emulator/emulated_drive.h>
 #include <legbench/drivers/emulator/emulator_runner.h>
@@ -38,7 +39,7 @@ struct EmulatorBench {
         master(master_bus, clock, master_config(mode)),
         runner(emulator, emulator_bus, runner_options()) {
     for (int j = 0; j < kJoints; ++j) {
-      DriveConfig config{.units = cia402::make_drive_units(config::default_drive_data()[static_cast<std::size_t>(j)]),
+      DriveConfig config{.units = config::drive_units(config::default_drive_data()[static_cast<std::size_t>(j)]),
                          .mode = mode};
       drives.push_back(std::make_unique<Cia402Drive>(master, node(j), config));
     }

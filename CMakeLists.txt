@@ -28,9 +28,10 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
-# Simbody's exported targets carry no include directory; give it one, as SYSTEM.
+# Simbody's exported targets carry no include directory; give it one, as SYSTEM (against the install,
+# legbench-config.cmake gives it the one find_dependency(Simbody) finds there).
 add_library(legbench_simbody INTERFACE)
-target_include_directories(legbench_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
+target_include_directories(legbench_simbody SYSTEM INTERFACE $<BUILD_INTERFACE:${Simbody_INCLUDE_DIR}>)
 target_link_libraries(legbench_simbody INTERFACE ${Simbody_LIBRARIES})
 
 # The project's headers are included as <legbench/plant/...>, <legbench/drivers/...>, as a project built
@@ -38,6 +39,8 @@ target_link_libraries(legbench_simbody INTERFACE ${Simbody_LIBRARIES})
 set(LEGBENCH_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/include)
 file(MAKE_DIRECTORY ${LEGBENCH_INCLUDE_ROOT})
 file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${LEGBENCH_INCLUDE_ROOT}/legbench SYMBOLIC)
+include(GNUInstallDirs)
+include(cmake/public_headers.cmake)
 
 add_subdirectory(plant)
 add_subdirectory(drivers)
@@ -46,6 +49,7 @@ add_subdirectory(bench)
 
 # Installing (cmake --install) and the Debian package (./legbench package): docs/packaging.md.
 include(cmake/install.cmake)
+include(cmake/cmake_package.cmake)
 include(cmake/package.cmake)
 
 include(CTest)

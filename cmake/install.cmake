@@ -4,6 +4,10 @@
 # share/legbench/ are those data_paths.cpp maps back to the source tree.
 include(GNUInstallDirs)
 
+# Everything here is the component `runtime`, the .deb legbench; the CMake package's libraries, headers
+# and config files are `dev`, legbench-dev (cmake/cmake_package.cmake, cmake/package.cmake).
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
+
 set(LEGBENCH_SYSTEMD_UNIT_DIR "lib/systemd/system" CACHE STRING
     "Where the systemd unit goes, relative to the install prefix")
 set(legbench_share ${CMAKE_INSTALL_DATADIR}/legbench)

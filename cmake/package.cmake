@@ -1,5 +1,6 @@
-# `./legbench package`: a Debian binary package of what cmake/install.cmake installs, by CPack's DEB
-# generator (docs/packaging.md says why CPack and not debhelper). The version is the project's with a
+# `./legbench package`: two Debian binary packages, by CPack's DEB generator (docs/packaging.md says why
+# CPack and not debhelper, and why two): legbench, what cmake/install.cmake installs (the component
+# `runtime`), and legbench-dev, the CMake package of cmake/cmake_package.cmake (the component `dev`). The version is the project's with a
 # Debian revision; the changelog and copyright are in cmake/debian/.
 set(LEGBENCH_DEBIAN_REVISION 1)
 
@@ -12,6 +13,9 @@ execute_process(COMMAND ${GZIP} -9n -c ${PROJECT_SOURCE_DIR}/cmake/debian/change
                 OUTPUT_FILE ${changelog_gz} COMMAND_ERROR_IS_FATAL ANY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/debian/changelog)
 install(FILES ${changelog_gz} ${PROJECT_SOURCE_DIR}/cmake/debian/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# Every binary package has its own (share/doc/legbench-dev/).
+install(FILES ${changelog_gz} ${PROJECT_SOURCE_DIR}/cmake/debian/copyright
+        DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/legbench-dev COMPONENT dev)
 
 # cpack packs the build as it is (./legbench package builds first): without this it would run the
 # whole build again through `preinstall`, which in the package's test would be a second ninja in a
@@ -20,16 +24,30 @@ set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME legbench)
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL runtime dev)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME legbench)
+set(CPACK_DEBIAN_DEV_PACKAGE_NAME legbench-dev)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_PACKAGE_CONTACT "legbench maintainers <maintainers@users.noreply.legbench.example>")
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "hardware-in-the-loop test bench for a powered prosthesis")
-# The long description only: CPack puts the summary above it as the synopsis line.
-set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-    "legbench runs scenarios (gaits) on a three-joint above-knee prosthesis through
+# The synopsis is the first line of each package's description (no CPACK_PACKAGE_DESCRIPTION_SUMMARY:
+# CPack would put the same one above both).
+set(CPACK_DEBIAN_RUNTIME_DESCRIPTION
+    "hardware-in-the-loop test bench for a powered prosthesis
+legbench runs scenarios (gaits) on a three-joint above-knee prosthesis through
 its CANopen drives, or on emulated drives in lockstep, judges each run against
 acceptance checks and a model check, records telemetry over DDS and serves a
 live dashboard. It also answers motor-selection questions from the plant model.")
+set(CPACK_DEBIAN_DEV_DESCRIPTION
+    "leg model and CANopen drivers of legbench (static libraries, headers)
+The CMake package of legbench, for projects that build on its parts:
+find_package(legbench CONFIG) gives legbench::plant, the model of the
+three-joint above-knee prosthesis (kinematics, Newton-Euler,
+Lagrange-Euler and Simbody dynamics, trajectories, drive trains), and
+legbench::drivers: CAN buses (SocketCAN, a user-space virtual bus), the
+CANopen and CiA 402 codecs and the CANopen master.")
+set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_PACKAGE_RELEASE ${LEGBENCH_DEBIAN_REVISION})
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # legbench_<version>-<revision>_<arch>.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
@@ -37,9 +55,13 @@ set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 # The shared libraries' packages come from dpkg-shlibdeps on the binary (libddsc0debian, libsimbody,
 # libyaml-cpp, libspdlog, ...), so they follow what it really links; the rest is what it runs or
 # serves: gnuplot for the run figures, Debian's Chart.js for the dashboard's plots.
-set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "gnuplot-nox | gnuplot, libjs-chart.js")
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "can-utils, rt-tests")
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "gnuplot-nox | gnuplot, libjs-chart.js")
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_SUGGESTS "can-utils, rt-tests")
+# legbench-dev: what legbench-config.cmake finds (find_dependency) and the libraries link. The static
+# libraries need no legbench at run time.
+set(CPACK_DEBIAN_DEV_PACKAGE_SHLIBDEPS OFF)
+set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "libeigen3-dev (>= 3.4), libsimbody-dev")
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS OFF)
 # root:root and 0755 directories whatever the build machine's umask.

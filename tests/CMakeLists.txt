@@ -126,7 +126,7 @@ target_compile_definitions(bench_tests PRIVATE LEGBENCH_INDEPENDENT_SLAVE="$<TAR
 
 # The install and the Debian package (docs/packaging.md): a staged `cmake --install` run from
 # elsewhere, and the .deb built, unpacked, run and checked by lintian.
-legbench_test_folder(packaging_tests packaging legbench_web_test_support)
+legbench_test_folder(packaging_tests packaging legbench_web_test_support legbench_plant legbench_drivers)
 target_compile_definitions(packaging_tests PRIVATE LEGBENCH_CMAKE="${CMAKE_COMMAND}" LEGBENCH_CPACK="${CMAKE_CPACK_COMMAND}"
                            LEGBENCH_BUILD_DIR="${PROJECT_BINARY_DIR}" LEGBENCH_VERSION="${PROJECT_VERSION}")
 if(TARGET man)

@@ -224,6 +224,7 @@ class EmulatedDrive {
   };
 
   static constexpr std::uint8_t bit(DriveFault fault) { return static_cast<std::uint8_t>(1u << static_cast<unsigned>(fault)); }
+  static std::int64_t temperature_to_drive(double celsius);  // degC -> 3201h (0.1 degC)
 
   void build_object_dictionary();
   void install_hooks();

@@ -122,6 +122,8 @@ if(LEGBENCH_BENCHMARKS)
   if(benchmark_sources)
     add_executable(legbench_benchmarks ${benchmark_sources})
     target_link_libraries(legbench_benchmarks PRIVATE legbench_bench benchmark::benchmark_main legbench_warnings)
+    # The test headers they share with the tests ("tests/drivers/master/test_slaves.h").
+    target_include_directories(legbench_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
   endif()
 endif()
 

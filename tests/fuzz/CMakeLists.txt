@@ -26,7 +26,11 @@ set(sanitizers address,undefined)
 # -O1 and line tables only: fast enough to fuzz, quick to compile, and stack traces name file and line.
 add_compile_options(-fsanitize=fuzzer-no-link,${sanitizers} -fno-sanitize-recover=all -fno-omit-frame-pointer
                     -O1 -gline-tables-only -Wall -Wextra -Wpedantic)
-include_directories(${LEGBENCH_ROOT})
+# The project's headers as <legbench/...> (include/legbench links the source tree, as in the main
+# build), the test headers as "tests/...".
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include)
+file(CREATE_LINK ${LEGBENCH_ROOT} ${PROJECT_BINARY_DIR}/include/legbench SYMBOLIC)
+include_directories(${PROJECT_BINARY_DIR}/include ${LEGBENCH_ROOT})
 
 # The parsers' own sources, grouped as the product's libraries group them.
 file(GLOB can_sources CONFIGURE_DEPENDS ${LEGBENCH_ROOT}/drivers/can/*.cpp)

@@ -41,6 +41,7 @@
 #include <legbench/bench/run/bring_up_check.h>
 #include <legbench/bench/run/embedded_bench.h>
 #include <legbench/bench/report/run_report.h>
+#include <legbench/drivers/emulator/fault_spec.h>
 
 namespace legbench::commands {
 
@@ -56,6 +57,7 @@ struct SweepOptions {
   std::string scenario;
   std::vector<std::string> vary;
   std::string config;
+  std::vector<std::string> faults;  // --fault SPEC, given to every run as it is
   int cycles = 0;  // 0: the scenario's
   int jobs = 0;    // 0: the CPUs this process may run on
   std::string out;
@@ -73,6 +75,7 @@ struct SweepPlan {
   std::vector<std::vector<std::string>> combinations;
   std::vector<std::string> folders;
   std::string map;
+  std::vector<std::string> faults;  // every run's --fault SPECs
 };
 
 int cpu_count() {
@@ -93,7 +96,7 @@ std::string utc_stamp() {
 
 std::string shell_word(const std::string& text) {
   const bool plain = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) != 0 || std::string_view("-_./=+,:").find(c) != std::string_view::npos;
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || std::string_view("-_./=+,:@").find(c) != std::string_view::npos;
   });
   if (plain) return text;
   std::string quoted = "'";
@@ -108,7 +111,8 @@ void write_plan(const fs::path& dir, const SweepPlan& plan) {
   }
   nlohmann::json keys = nlohmann::json::array();
   for (std::size_t i = 0; i < plan.keys.size(); ++i) keys.push_back({{"key", plan.keys[i]}, {"values", plan.key_values[i]}});
-  const nlohmann::json json = {{"title", plan.title}, {"keys", keys}, {"map", plan.map}, {"combinations", combinations}};
+  const nlohmann::json json = {{"title", plan.title}, {"keys", keys},     {"map", plan.map},
+                               {"faults", plan.faults}, {"combinations", combinations}};
   bench::write_file_atomically(dir / kPlanFile, json.dump(2) + "\n");
 }
 
@@ -120,6 +124,7 @@ SweepPlan read_plan(const fs::path& dir) {
     SweepPlan plan;
     plan.title = json.at("title").get<std::string>();
     plan.map = json.at("map").get<std::string>();
+    plan.faults = json.value("faults", std::vector<std::string>{});  // a sweep planned before faults: none
     for (const nlohmann::json& key : json.at("keys")) {
       plan.keys.push_back(key.at("key").get<std::string>());
       plan.key_values.push_back(key.at("values").get<std::vector<std::string>>());
@@ -156,12 +161,25 @@ void check_combination(const fs::path& folder, bool has_bench, int cycles) {
   bench::check_bring_up(scenario, bench, bench::plan_bring_up(scenario, bench, bench::embedded_home_angles(scenario)));
 }
 
-std::vector<std::string> run_arguments(const std::string& program, const fs::path& folder, bool has_bench, int cycles) {
+std::vector<std::string> run_arguments(const std::string& program, const fs::path& folder, bool has_bench, int cycles,
+                                       const std::vector<std::string>& faults) {
   std::vector<std::string> argv{program, "run", (folder / "scenario.yaml").string(), "--lockstep", "--no-dds", "--quiet",
                                 "--out", folder.string()};
   if (has_bench) argv.insert(argv.end(), {"--config", (folder / "bench.yaml").string()});
   if (cycles > 0) argv.insert(argv.end(), {"--cycles", std::to_string(cycles)});
+  for (const std::string& fault : faults) argv.insert(argv.end(), {"--fault", fault});
   return argv;
+}
+
+// Each --fault as `legbench run` reads it: a bad spec is exit 2 before anything is written or run.
+void check_faults(const std::vector<std::string>& faults) {
+  for (const std::string& text : faults) {
+    try {
+      emulator::parse_fault_spec(text);
+    } catch (const emulator::FaultSpecError& error) {
+      throw config::ConfigError(std::string("--fault ") + text + ": " + error.what());
+    }
+  }
 }
 
 // The tables and the map from the rows; the sweep's exit code from the verdicts.
@@ -308,6 +326,7 @@ int run_sweep(const SweepOptions& options) {
   if (options.scenario.empty()) throw config::ConfigError("a SCENARIO.yaml is needed (or --collect DIR)");
   if (options.vary.empty()) throw config::ConfigError("at least one --vary KEY=V1,V2,... is needed");
   StopSignals signals;  // before any child
+  check_faults(options.faults);
 
   std::vector<SweepKey> keys;
   for (const std::string& text : options.vary) {
@@ -319,6 +338,7 @@ int run_sweep(const SweepOptions& options) {
   const SweepSources sources = read_sweep_sources(options.scenario, options.config, keys);
   SweepPlan plan;
   plan.map = options.map;
+  plan.faults = options.faults;
   for (const SweepKey& key : keys) {
     plan.keys.push_back(key.key);
     plan.key_values.push_back(key.values);
@@ -338,6 +358,7 @@ int run_sweep(const SweepOptions& options) {
   const YAML::Node name = static_cast<const YAML::Node&>(sources.scenario)["name"];
   const std::string scenario_name = name && name.IsScalar() ? name.Scalar() : "scenario";
   plan.title = "Sweep of " + scenario_name + " over " + fmt::format("{}", fmt::join(plan.keys, ", "));
+  if (!plan.faults.empty()) plan.title += fmt::format(" with --fault {}", fmt::join(plan.faults, ", --fault "));
 
   const fs::path dir = options.out.empty() ? fs::path("sweeps") / (scenario_name + "-" + utc_stamp()) : fs::path(options.out);
   std::error_code error;
@@ -365,7 +386,7 @@ int run_sweep(const SweepOptions& options) {
   if (options.plan) {
     for (std::size_t i = 0; i < files.size(); ++i) {
       std::string line;
-      for (const std::string& word : run_arguments("legbench", dir / plan.folders[i], files[i].bench.has_value(), options.cycles)) {
+      for (const std::string& word : run_arguments("legbench", dir / plan.folders[i], files[i].bench.has_value(), options.cycles, plan.faults)) {
         line += (line.empty() ? "" : " ") + shell_word(word);
       }
       std::fprintf(stdout, "%s\n", line.c_str());
@@ -376,7 +397,7 @@ int run_sweep(const SweepOptions& options) {
   const std::string self = fs::read_symlink("/proc/self/exe").string();
   std::vector<std::vector<std::string>> argvs;
   for (std::size_t i = 0; i < files.size(); ++i) {
-    argvs.push_back(run_arguments(self, dir / plan.folders[i], files[i].bench.has_value(), options.cycles));
+    argvs.push_back(run_arguments(self, dir / plan.folders[i], files[i].bench.has_value(), options.cycles, plan.faults));
   }
   const int jobs = options.jobs > 0 ? options.jobs : cpu_count();
   const auto start = std::chrono::steady_clock::now();
@@ -417,6 +438,12 @@ void register_sweep_command(CLI::App& app, CommandContext& context) {
       ->type_name("DIR");
   sweep->add_option("--config", options->config, "Bench configuration the runs start from (embedded bus only)")
       ->type_name("BENCH.yaml");
+  sweep->add_option("--fault", options->faults,
+                    "Inject a fault into every run's embedded emulator (repeatable), as `legbench run --fault`: "
+                    "JOINT:KIND[@TIME_s], e.g. knee:following-error@3")
+      ->type_name("SPEC")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sweep->add_option("--map", options->map, "The check drawn over the keys (one key: a line; two: a heat map)")
       ->capture_default_str()
       ->type_name("CHECK");
@@ -437,6 +464,8 @@ void register_sweep_command(CLI::App& app, CommandContext& context) {
       "      then run the lines of runs.sh on other machines (the folders shared), and\n"
       "  legbench sweep --collect big\n"
       "      builds the tables from the run folders they left\n"
+      "  legbench sweep scenarios/acceptance_gait.yaml --vary hip.load_mass_kg=5,10 --fault knee:over-temperature@4\n"
+      "      the same fault in every run: which loads the drive's recovery survives\n"
       "\n"
       "DIR holds one folder per combination, named key=value,key=value (characters other than letters,\n"
       "digits and . _ + - as _), with the edited scenario.yaml (bench.yaml, drives.yaml), the run folder\n"

@@ -1,8 +1,8 @@
 // `legbench sweep`, as the built binary: a 2 x 2 sweep (folders, sweep.csv's columns and rows, sweep.md,
 // the exit code the verdicts call for, --collect writing the same sweep.csv again), the scenario's own
 // stride giving the plain lockstep run's figures digit for digit, bad input (a key the scenario does not
-// have, a value of another kind) as exit 2 with nothing run, a run's safe stop as exit 3, and --plan's command lines run by hand
-// and collected. Every run is one gait cycle, so that the whole file takes seconds.
+// have, a value of another kind) as exit 2 with nothing run, a run's safe stop as exit 3, --fault given to
+// every run (and printed by --plan; a bad spec exit 2), and --plan's command lines run by hand and collected. Every run is one gait cycle, so that the whole file takes seconds.
 
 #include <filesystem>
 #include <fstream>
@@ -185,6 +185,53 @@ TEST(SweepCommand, SafeStopOfARunIsExit3) {
   EXPECT_EQ(rows[1][2], "3");
   EXPECT_NE(read_file(out / "bench.limits.following_error_stop_deg=0.01" / "bench.yaml").find("following_error_stop_deg: 0.01"),
             std::string::npos);
+}
+
+// The fault goes to every combination's run: each stops on it (a sweep without it passes: TwoByTwo...).
+TEST(SweepCommand, FaultGoesToEveryRun) {
+  TestDirectory dir("sweep_");
+  const fs::path out = dir.dir() / "sweep";
+  const CliRun run = run_legbench(std::string("sweep ") + kScenario +
+                                      " --vary hip.load_mass_kg=5,6 --fault knee:following-error@1.0 --cycles 1 --quiet --out " +
+                                      shell_quote(out.string()),
+                                  dir.dir());
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  for (const char* folder : {"hip.load_mass_kg=5", "hip.load_mass_kg=6"}) {
+    const nlohmann::json summary = summary_under(out / folder);
+    ASSERT_TRUE(summary.contains("stop")) << folder;
+    EXPECT_NE(summary.at("/stop/detail"_json_pointer).get<std::string>().find("knee"), std::string::npos) << folder;
+  }
+  const auto rows = csv_rows(read_file(out / "sweep.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1][1], "STOPPED");
+  EXPECT_EQ(rows[2][1], "STOPPED");
+  EXPECT_NE(read_file(out / "sweep.md").find("--fault knee:following-error@1.0"), std::string::npos);
+}
+
+TEST(SweepCommand, PlanPrintsTheFaultsAndABadOneIsExit2WithNothingWritten) {
+  TestDirectory dir("sweep_");
+  const fs::path out = dir.dir() / "sweep";
+  const CliRun plan = run_legbench(std::string("sweep ") + kScenario +
+                                       " --vary hip.load_mass_kg=5,6 --fault 2:silent@3 --fault knee:over-current --plan --out " +
+                                       shell_quote(out.string()),
+                                   dir.dir());
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  std::istringstream text(plan.out);
+  int lines = 0;
+  for (std::string line; std::getline(text, line); ++lines) {
+    EXPECT_NE(line.find(" --fault 2:silent@3 --fault knee:over-current"), std::string::npos) << line;
+  }
+  EXPECT_EQ(lines, 2) << plan.out;
+  const nlohmann::json saved = nlohmann::json::parse(read_file(out / "sweep.json"));
+  EXPECT_EQ(saved.at("faults"), (nlohmann::json{"2:silent@3", "knee:over-current"}));
+
+  const fs::path bad_out = dir.dir() / "bad";
+  const CliRun bad = run_legbench(std::string("sweep ") + kScenario + " --vary hip.load_mass_kg=5 --fault knee:explode --out " +
+                                      shell_quote(bad_out.string()),
+                                  dir.dir());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("knee:explode"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(bad_out));
 }
 
 TEST(SweepCommand, UnknownKeyIsExit2NamingItAndNothingRuns) {

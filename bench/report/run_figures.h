@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <legbench/bench/report/gnuplot_process.h>
+
 namespace legbench::bench {
 
 struct RunFigure {
@@ -29,9 +31,32 @@ struct FigureOptions {
 std::string run_figures_script(const FigureOptions& options);
 std::vector<RunFigure> run_figure_list(const FigureOptions& options);
 
-// Writes figures.gp and draws the figures; the figures gnuplot made whole (a PNG cut short by a full
-// disk, or empty, is not one). std::runtime_error when figures.gp cannot be written, or gnuplot cannot
-// be run or fails.
+// The figures being drawn: figures.gp written, one gnuplot per figure started on its lines (so that
+// the figures are drawn side by side on the cores, while the caller goes on with what does not need
+// them). The destructor waits too: no gnuplot outlives it.
+class RunFigureDrawing {
+ public:
+  // std::runtime_error when figures.gp cannot be written or gnuplot cannot be started.
+  RunFigureDrawing(const std::filesystem::path& gnuplot, const std::filesystem::path& dir, const FigureOptions& options);
+  RunFigureDrawing(RunFigureDrawing&&) noexcept = default;
+
+  // Waits for every gnuplot; the figures they made whole (a PNG cut short by a full disk, or empty, is
+  // not one). std::runtime_error when a gnuplot failed (after all of them ended). Once only.
+  std::vector<RunFigure> wait();
+
+ private:
+  std::filesystem::path dir_;
+  FigureOptions options_;
+  std::vector<GnuplotProcess> drawings_;
+};
+
+// Starts drawing a run folder's figures: samples.csv must be complete, and model_check.csv too when
+// options.model_check. Call wait() on the result before the run folder is reported complete.
+RunFigureDrawing start_run_figures(const std::filesystem::path& gnuplot, const std::filesystem::path& dir,
+                                   const FigureOptions& options);
+
+// start_run_figures(...).wait(): writes figures.gp and draws the figures; the figures gnuplot made
+// whole. std::runtime_error when figures.gp cannot be written, or gnuplot cannot be run or fails.
 std::vector<RunFigure> draw_run_figures(const std::filesystem::path& gnuplot, const std::filesystem::path& dir,
                                         const FigureOptions& options);
 

@@ -89,17 +89,27 @@ void register_lockstep(CLI::App& bench, CommandContext& context) {
   lockstep->add_option("--cycles", options->cycles, "Gait cycles to run instead of the scenario's")
       ->check(CLI::Range(1, 100000))
       ->type_name("N");
+  lockstep->add_option("--domain", options->domain, "DDS domain of the daemon's telemetry, where the reader listens")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  lockstep->add_flag("--no-dds{false}", options->dds, "Run the daemon with --no-dds, and no reader");
   lockstep->footer(
       "Examples:\n"
       "  legbench bench lockstep\n"
       "      scenarios/acceptance_gait.yaml (run from the repository root)\n"
       "  legbench bench lockstep scenarios/acceptance_gait.yaml --cycles 5\n"
       "      five gait cycles: a longer run, steadier figures\n"
+      "  legbench bench lockstep --no-dds\n"
+      "      the daemon without telemetry, as `legbench sweep` runs it\n"
       "\n"
-      "Runs `legbench run SCENARIO --lockstep --no-dds --quiet --out TMPDIR` (this executable), reads the run\n"
-      "folder's report (summary.json or report.json) and removes TMPDIR. Printed (stdout): the machine, the\n"
-      "verdict, and one table: bus time (cycles x SYNC period), the daemon's wall time, speed = bus time /\n"
-      "wall time (x real time), cycles, and the compute time of a cycle, p50/p99/p99.9/max in us.\n"
+      "Runs `legbench run SCENARIO --lockstep --quiet --domain D --out TMPDIR` (this executable; with\n"
+      "--no-dds instead of --domain D) while a DDS reader of this process listens on domain D, as a\n"
+      "dashboard would; reads the run folder's report (summary.json) and removes TMPDIR. Printed (stdout):\n"
+      "the machine, the verdict, and one table of two rows, the loop alone (the report's wall_s) and the\n"
+      "whole command (process start to exit, every file of the run folder written): bus time (cycles x\n"
+      "SYNC period), wall time, speed = bus time / wall time (x real time), the whole command's CPU time\n"
+      "(user + system, its gnuplots included), cycles, and the compute time of a cycle, p50/p99/p99.9/max\n"
+      "in us; then how many writers the reader matched and how many JointStates of the run it received.\n"
       "Exit status: 0 the run ended (pass or fail: the verdict is printed), 2 the daemon refused the scenario\n"
       "or the options, 3 a safe stop, no report, or stopped by SIGINT/SIGTERM.");
   lockstep->callback([options, &context] { context.exit_code = run_lockstep_bench(*options); });

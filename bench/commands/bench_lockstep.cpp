@@ -1,5 +1,6 @@
 #include <legbench/bench/commands/bench_lockstep.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +24,7 @@
 #include <legbench/bench/commands/temporary_directory.h>
 #include <legbench/bench/commands/text_table.h>
 #include <legbench/bench/config/config_error.h>
+#include <legbench/bench/telemetry/dds_recorder.h>
 #include <legbench/bench/timing/cycle_stats.h>
 #include <legbench/bench/timing/latency_histogram.h>
 
@@ -33,7 +35,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-constexpr auto kProgressTick = 500ms;
+// Also how often the reader takes what arrived (Cyclone keeps it in between: keep-all).
+constexpr auto kProgressTick = 50ms;
 // The run report (bench/report/run_report.h).
 constexpr const char* kReportNames[] = {"summary.json"};
 constexpr std::size_t kStderrTailLines = 20;
@@ -108,9 +111,26 @@ int run_lockstep_bench(const LockstepBenchOptions& options) {
   const TemporaryDirectory out("legbench-bench-lockstep-");
   // This very binary, whatever the PATH or the directory it was started from.
   const fs::path self = fs::read_symlink("/proc/self/exe");
-  std::vector<std::string> argv = {self.string(), "run", options.scenario, "--lockstep", "--no-dds",
-                                   "--quiet",     "--out", out.path().string()};
+  std::vector<std::string> argv = {self.string(), "run", options.scenario, "--lockstep", "--quiet"};
+  if (options.dds) {
+    argv.insert(argv.end(), {"--domain", std::to_string(options.domain)});
+  } else {
+    argv.push_back("--no-dds");
+  }
   if (options.cycles > 0) argv.insert(argv.end(), {"--cycles", std::to_string(options.cycles)});
+  std::string command_line = "legbench";
+  for (std::size_t i = 1; i < argv.size(); ++i) command_line += " " + argv[i];
+  argv.insert(argv.end(), {"--out", out.path().string()});
+  // The reader first, so that it is there when the daemon's writers appear: a dashboard on the domain.
+  std::unique_ptr<telemetry::DdsRecorder> reader;
+  if (options.dds) reader = std::make_unique<telemetry::DdsRecorder>(telemetry::DdsRecorderOptions{
+                       .domain_id = static_cast<std::uint32_t>(options.domain), .run_id = ""});
+  std::size_t writers_matched = 0;
+  const auto take = [&] {
+    if (!reader) return;
+    reader->poll();
+    writers_matched = std::max(writers_matched, reader->matched_writers(telemetry::Topic::joint_state));
+  };
   const fs::path daemon_stdout = out.path() / "daemon-stdout.txt";
   const fs::path daemon_stderr = out.path() / "daemon-stderr.txt";
 
@@ -119,13 +139,13 @@ int run_lockstep_bench(const LockstepBenchOptions& options) {
     ProgressLine progress(false);
     ChildProcess daemon(argv, daemon_stdout, daemon_stderr);
     exit = daemon.wait(signals, std::chrono::duration_cast<std::chrono::milliseconds>(kProgressTick), [&](double elapsed_s) {
+      take();
       char status[128];
       std::snprintf(status, sizeof status, "legbench run --lockstep  %6.1f s", elapsed_s);
       progress.update(status);
     });
   }
-  const std::string command_line = "legbench run " + options.scenario + " --lockstep --no-dds --quiet" +
-                                   (options.cycles > 0 ? " --cycles " + std::to_string(options.cycles) : "");
+  take();
   if (exit.stop_signal != 0) {
     std::fprintf(stderr, "legbench bench lockstep: stopped by %s; the daemon was stopped too\n",
                  signal_name(exit.stop_signal).c_str());
@@ -150,23 +170,38 @@ int run_lockstep_bench(const LockstepBenchOptions& options) {
   const double wall_s = number_at(report, "/wall_s", report_path);
   const double cycles = number_at(report, "/cycles", report_path);
   const ComputeTime compute = compute_time_of(report, report_path);
-  TextTable table({"scenario", "bus time (s)", "wall time (s)", "speed (x real time)", "cycles", "compute p50 (us)",
-                   "p99 (us)", "p99.9 (us)", "max (us)"});
-  table.add_row({report.value("/scenario/name"_json_pointer, options.scenario), fixed(bus_time_s, 3), fixed(wall_s, 3),
-                 wall_s > 0 ? fixed(bus_time_s / wall_s, 2) : "inf", fixed(cycles, 0), fixed(compute.figures.p50_us, 1),
-                 fixed(compute.figures.p99_us, 1), fixed(compute.figures.p999_us, 1), fixed(compute.figures.max_us, 1)});
+  const auto speed = [&](double wall) { return wall > 0 ? fixed(bus_time_s / wall, 2) : std::string("inf"); };
+  TextTable table({"part", "bus time (s)", "wall time (s)", "speed (x real time)", "CPU time (s)", "cycles",
+                   "compute p50 (us)", "p99 (us)", "p99.9 (us)", "max (us)"});
+  table.add_row({"loop", fixed(bus_time_s, 3), fixed(wall_s, 3), speed(wall_s), "-", fixed(cycles, 0),
+                 fixed(compute.figures.p50_us, 1), fixed(compute.figures.p99_us, 1), fixed(compute.figures.p999_us, 1),
+                 fixed(compute.figures.max_us, 1)});
+  table.add_row({"whole command", fixed(bus_time_s, 3), fixed(exit.wall_s, 3), speed(exit.wall_s), fixed(exit.cpu_s, 3),
+                 fixed(cycles, 0), "-", "-", "-", "-"});
 
   const bool passed = report.value("/verdict/passed"_json_pointer, false);
   std::string text = describe(machine) + "\n";
+  text += "scenario: " + report.value("/scenario/name"_json_pointer, options.scenario) + "\n";
   text += "daemon: " + command_line + ": " + (passed ? "PASS" : "FAIL");
   if (report.contains("/stop/reason"_json_pointer)) {
     text += ", stopped: " + report.value("/stop/reason"_json_pointer, std::string()) + " (" +
             report.value("/stop/detail"_json_pointer, std::string()) + ")";
   }
   text += "\n\n" + table.render();
-  text += "wall time: the daemon's own (" + report_path.filename().string() + " wall_s); the process took " +
-          fixed(exit.wall_s, 3) + " s from start to exit\n";
+  text += "loop: from the daemon's start of the loop to its end (" + report_path.filename().string() +
+          " wall_s); whole command: the process from start to exit, the run folder complete; CPU time: its user + "
+          "system time and its children's (gnuplot)\n";
   text += "compute time: " + compute.source + "\n";
+  if (reader) {
+    const std::string run_id = report.value("/run_id"_json_pointer, std::string());
+    const auto received = std::count_if(reader->joint_states().begin(), reader->joint_states().end(),
+                                        [&](const auto& sample) { return sample.run_id == run_id; });
+    text += "telemetry: DDS domain " + std::to_string(options.domain) + ", a reader in this process matched " +
+            std::to_string(writers_matched) + " JointState writer(s) and received " + std::to_string(received) +
+            " JointStates of the run\n";
+  } else {
+    text += "telemetry: off (--no-dds)\n";
+  }
   std::fputs(text.c_str(), stdout);
   return exit.exit_code == kExitSafeStop ? kExitSafeStop : kExitOk;
 }

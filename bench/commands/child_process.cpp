@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -56,6 +57,11 @@ ChildExit exit_of(int status) {
     result.end_signal = WTERMSIG(status);
   }
   return result;
+}
+
+double cpu_seconds(const rusage& usage) {
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6; };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
 }  // namespace
@@ -144,13 +150,15 @@ ChildExit ChildProcess::wait(StopSignals& signals, std::chrono::milliseconds tic
       }
     }
     int status = 0;
-    const pid_t ended = ::waitpid(pid_, &status, WNOHANG);
+    rusage usage{};
+    const pid_t ended = ::wait4(pid_, &status, WNOHANG, &usage);
     const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
     if (ended == pid_ || (ended < 0 && errno != EINTR)) {
       running_ = false;
       ChildExit result = ended == pid_ ? exit_of(status) : ChildExit{};
       result.stop_signal = stop_signal;
       result.wall_s = elapsed_s;
+      result.cpu_s = cpu_seconds(usage);
       return result;
     }
     if (on_tick) on_tick(elapsed_s);
@@ -160,11 +168,13 @@ ChildExit ChildProcess::wait(StopSignals& signals, std::chrono::milliseconds tic
 std::optional<ChildExit> ChildProcess::try_wait() {
   if (!running_) return std::nullopt;
   int status = 0;
-  const pid_t ended = ::waitpid(pid_, &status, WNOHANG);
+  rusage usage{};
+  const pid_t ended = ::wait4(pid_, &status, WNOHANG, &usage);
   if (ended == 0 || (ended < 0 && errno == EINTR)) return std::nullopt;
   running_ = false;
   ChildExit result = ended == pid_ ? exit_of(status) : ChildExit{};
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  result.cpu_s = cpu_seconds(usage);
   return result;
 }
 

@@ -28,6 +28,7 @@ struct ChildExit {
   int end_signal = 0;   // the signal that ended the child, 0 when it exited
   int stop_signal = 0;  // a SIGINT/SIGTERM that reached this process during the wait (passed on)
   double wall_s = 0;    // from the start to the end of the child
+  double cpu_s = 0;     // the child's user + system time, and that of its children it waited for
 };
 
 class ChildProcess {

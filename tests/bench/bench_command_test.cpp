@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include <legbench/bench/commands/cyclictest_run.h>
+#include "tests/support/background_process.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
 
@@ -76,7 +78,7 @@ TEST_F(BenchCommand, HelpIsTheManual) {
   }
   const CliRun lockstep = legbench("bench lockstep --help");
   EXPECT_EQ(lockstep.exit_code, 0);
-  for (const char* text : {"--cycles", "scenarios/acceptance_gait.yaml", "Examples:", "Exit status"}) {
+  for (const char* text : {"--cycles", "--domain", "--no-dds", "scenarios/acceptance_gait.yaml", "Examples:", "Exit status"}) {
     EXPECT_NE(lockstep.out.find(text), std::string::npos) << text;
   }
 }
@@ -128,19 +130,53 @@ TEST_F(BenchCommand, WithoutCyclictestOnThePathTheTableSaysItIsNotInstalled) {
   EXPECT_NE(run.out.find("cyclictest (rt-tests) is not installed"), std::string::npos) << run.out;
 }
 
-TEST_F(BenchCommand, LockstepPrintsTheDaemonsSpeedAndRemovesItsTemporaryDirectory) {
+// The cells after `name` on the table row that starts with it (numbers, or "-" for none).
+std::vector<std::string> row_cells(const std::string& out, const std::string& name) {
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.starts_with(name + "  ")) continue;
+    std::istringstream words(line.substr(name.size()));
+    std::vector<std::string> cells;
+    for (std::string word; words >> word;) cells.push_back(word);
+    return cells;
+  }
+  return {};
+}
+
+TEST_F(BenchCommand, LockstepPrintsTheLoopAndTheWholeCommandAndRemovesItsTemporaryDirectory) {
   // A short TMPDIR of its own: the daemon's embedded bus puts its UNIX socket (at most 107
   // characters) there too, and the test directory's name is long.
   char pattern[] = "/tmp/lbt-XXXXXX";
   ASSERT_NE(::mkdtemp(pattern), nullptr);
   const fs::path temp = pattern;
-  const CliRun run = legbench("bench lockstep scenarios/acceptance_gait.yaml --cycles 1",
+  const std::string domain = std::to_string(legbench::test::process_test_domain());
+  const CliRun run = legbench("bench lockstep scenarios/acceptance_gait.yaml --cycles 1 --domain " + domain,
                               "TMPDIR=" + shell_quote(temp.string()));
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
-  // scenario, bus time, wall time, speed, cycles, compute p50 p99 p99.9 max
-  EXPECT_EQ(row_figures(run.out, "acceptance_gait", 8).size(), 8u) << run.out;
   EXPECT_NE(run.out.find("speed (x real time)"), std::string::npos) << run.out;
+  // bus time, wall time, speed, CPU time, cycles, compute p50 p99 p99.9 max
+  const std::vector<std::string> loop = row_cells(run.out, "loop");
+  const std::vector<std::string> whole = row_cells(run.out, "whole command");
+  ASSERT_EQ(loop.size(), 9u) << run.out;
+  ASSERT_EQ(whole.size(), 9u) << run.out;
+  EXPECT_EQ(loop[0], whole[0]) << "the same bus time";
+  EXPECT_EQ(loop[4], whole[4]) << "the same cycles";
+  EXPECT_EQ(loop[3], "-");
+  EXPECT_EQ(whole[5], "-");
+  // The loop is part of the process: never longer than it.
+  EXPECT_LE(std::stod(loop[1]), std::stod(whole[1])) << run.out;
+  EXPECT_GT(std::stod(whole[3]), 0.0) << run.out;
+  EXPECT_NE(run.out.find("--lockstep --quiet --domain " + domain + " --cycles 1: "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("telemetry: DDS domain " + domain + ", a reader in this process matched"), std::string::npos)
+      << run.out;
   EXPECT_TRUE(fs::is_empty(temp)) << "the run folder was left in " << temp;
+
+  const CliRun quiet = legbench("bench lockstep scenarios/acceptance_gait.yaml --cycles 1 --no-dds",
+                                "TMPDIR=" + shell_quote(temp.string()));
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.out << quiet.err;
+  EXPECT_NE(quiet.out.find("--lockstep --quiet --no-dds --cycles 1: "), std::string::npos) << quiet.out;
+  EXPECT_NE(quiet.out.find("telemetry: off (--no-dds)"), std::string::npos) << quiet.out;
+  EXPECT_EQ(row_cells(quiet.out, "whole command").size(), 9u) << quiet.out;
   fs::remove_all(temp);
 }
 

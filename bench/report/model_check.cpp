@@ -220,6 +220,7 @@ ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& 
     for (std::size_t i = k - kSmoothingRows; i <= k + kSmoothingRows; ++i) sum += value(i);
     return sum / static_cast<double>(2 * kSmoothingRows + 1);
   };
+  std::size_t last_timing_excluded_row = 0;  // where a stretch of them ends: the next row continues it
   for (std::size_t k = kSmoothingRows; k + kSmoothingRows < n; ++k) {
     bool comparable = true;
     bool late = false;  // comparable but for rows not predicted for timing
@@ -228,10 +229,10 @@ ModelCheckResult check_model(const SamplesTable& t, const plant::LegParameters& 
       comparable = (late_prediction[i] || !std::isnan(result.predicted_Nm[i][0])) && (!ground_contact || in_swing(i));
     }
     if (comparable && late) {
-      const bool starts = result.timing_excluded_rows == 0 || result.timing_excluded_until_row_ + 1 != k;
+      const bool starts = result.timing_excluded_rows == 0 || last_timing_excluded_row + 1 != k;
       if (starts) result.timing_excluded_from_s.push_back(time[k]);
       ++result.timing_excluded_rows;
-      result.timing_excluded_until_row_ = k;
+      last_timing_excluded_row = k;
     }
     if (!comparable || late) continue;
     for (int j = 0; j < kJointCount; ++j) {

@@ -51,7 +51,6 @@ struct ModelCheckResult {
   // out of its rows; the run time where each stretch of them starts, for the report.
   std::size_t timing_excluded_rows = 0;
   std::vector<double> timing_excluded_from_s;
-  std::size_t timing_excluded_until_row_ = 0;  // the last of them (while the check runs)
 
   plant::JointVector rms_fraction() const;  // rms_residual / peak_reported (0 where the peak is 0)
 };

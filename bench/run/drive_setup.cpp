@@ -7,6 +7,7 @@
 #include <legbench/bench/run/mode_control.h>
 #include <legbench/bench/run/supervisor.h>
 #include <legbench/drivers/cia402/drive_units.h>
+#include <legbench/drivers/hip/hip_bus_load.h>
 #include <legbench/drivers/master/cyclic_pdos.h>
 #include <legbench/plant/drive_parameters.h>
 
@@ -57,6 +58,11 @@ master::MasterConfig master_config(const config::BenchConfig& bench, const confi
     // daemon that died, which in-process drives do not outlive (lockstep counts virtual time: unchanged).
     node.pdos.rpdo1_event_timer_ms = drives_in_process && !lockstep ? kInProcessRpdoWatchdog_ms : kRpdoWatchdog_ms;
     config.nodes.push_back(node);
+  }
+  // The loop sends the hip robot its clock and bring-up set-point every SYNC (bench_loop.cpp): on the
+  // bus, so in its load.
+  if (const auto hip_node = canopen::NodeId::from(static_cast<unsigned>(bench.hip_node))) {
+    config.other_bus_traffic.push_back(hip::hip_robot_bus_load(*hip_node));
   }
   return config;
 }

@@ -95,7 +95,7 @@ PdoCobId default_pdo_cob_id(const PdoLoad& pdo, NodeId node, const std::string& 
 // Adds a node's PDO; nothing for a PDO that is switched off.
 void add_pdo(std::vector<Source>& sources, const BusLoadConfig& config, NodeId node, const PdoLoad& pdo) {
   const bool transmit = pdo.direction == PdoDirection::transmit;
-  const std::string kind = (transmit ? "TPDO" : "RPDO") + std::to_string(pdo.number);
+  const std::string kind = !pdo.name.empty() ? pdo.name : (transmit ? "TPDO" : "RPDO") + std::to_string(pdo.number);
   const std::string name = kind + " " + node_name(node);
   if (pdo.number < kMinPdoNumber || pdo.number > kMaxPdoNumber) {
     refuse(name + ": PDO numbers run 1..512");
@@ -458,19 +458,25 @@ std::string BusLoadReport::explain() const {
   return text;
 }
 
-std::string BusLoadReport::explain(double budget_fraction) const {
+std::string BusLoadReport::explain(double budget_fraction) const { return explain(budget_fraction, budget_fraction); }
+
+std::string BusLoadReport::explain(double load_budget, double cycle_budget) const {
+  const std::string budget = load_budget == cycle_budget
+                                 ? "the bus-load budget of " + percent(load_budget)
+                                 : "the bus-load budget of " + percent(load_budget) + " (load) and " +
+                                       percent(cycle_budget) + " (SYNC cycle)";
   std::string verdict;
-  const bool load_over = load_fraction > budget_fraction;
-  const bool cycle_over = worst_cycle_completion_fraction > budget_fraction;
+  const bool load_over = load_fraction > load_budget;
+  const bool cycle_over = worst_cycle_completion_fraction > cycle_budget;
   if (!load_over && !cycle_over) {
-    verdict = "within the bus-load budget of " + percent(budget_fraction) + ": load " + percent(load_fraction);
+    verdict = "within " + budget + ": load " + percent(load_fraction);
     if (sync_period.count() > 0) verdict += ", worst SYNC cycle " + percent(worst_cycle_completion_fraction);
   } else {
-    verdict = "refused: over the bus-load budget of " + percent(budget_fraction) + ":";
-    if (load_over) verdict += " load " + percent(load_fraction) + " > " + percent(budget_fraction) + ";";
+    verdict = "refused: over " + budget + ":";
+    if (load_over) verdict += " load " + percent(load_fraction) + " > " + percent(load_budget) + ";";
     if (cycle_over) {
       verdict += " worst SYNC cycle " + percent(worst_cycle_completion_fraction) + " of " +
-                 duration_text(sync_period) + " > " + percent(budget_fraction) + " (burst " +
+                 duration_text(sync_period) + " > " + percent(cycle_budget) + " (burst " +
                  cycle_breakdown(rows, CycleRole::burst) + ");";
     }
     verdict += " costliest: " + costliest(rows, bitrate_bps, 3);

@@ -86,6 +86,9 @@ struct PdoLoad {
   std::optional<PdoCobId> cob_id{};
   std::size_t data_bytes = kPdoMaxBytes;  // 0..8: the mapped length
   PdoTransmission transmission = SyncEvery{};
+  // The frame's name in the report (its kind); empty: "RPDO<n>" / "TPDO<n>". For a PDO of a device
+  // that is not a drive, e.g. the hip robot's "hip clock", so that it is not counted among the drives'.
+  std::string name{};
 };
 
 struct NodeLoad {
@@ -160,9 +163,11 @@ struct BusLoadReport {
 
   // The table: every frame source by cost (bits/s, share of the bus), the total, the cost by kind
   // ("costliest: ..."), and the worst SYNC cycle broken down. explain(budget) starts with the
-  // verdict against the budget, naming what exceeds it.
+  // verdict against the budget (one for both figures, or the load's and the cycle's), naming what
+  // exceeds it.
   std::string explain() const;
   std::string explain(double budget_fraction) const;
+  std::string explain(double load_budget, double cycle_budget) const;
 };
 
 // std::invalid_argument, naming the culprit, for a configuration that cannot be evaluated: bit

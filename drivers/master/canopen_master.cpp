@@ -108,14 +108,15 @@ canopen::BusLoadConfig bus_load_config(const MasterConfig& config) {
     n.heartbeat_period = node.heartbeat_period;
     load.nodes.push_back(std::move(n));
   }
+  load.nodes.insert(load.nodes.end(), config.other_bus_traffic.begin(), config.other_bus_traffic.end());
   return load;
 }
 
 BusLoadCheck check_bus_load(const MasterConfig& config) {
   BusLoadCheck check;
   check.report = canopen::calculate_bus_load(bus_load_config(config));
-  check.within = check.report.within(config.bus_load_budget);
-  check.text = check.report.explain(config.bus_load_budget);
+  check.within = check.report.within(config.bus_load_budget, config.bus_cycle_budget);
+  check.text = check.report.explain(config.bus_load_budget, config.bus_cycle_budget);
   return check;
 }
 

@@ -112,10 +112,18 @@ struct MasterConfig {
   NodeId master_node{127};
   std::chrono::nanoseconds master_heartbeat_period = canopen::kDefaultHeartbeatPeriod;  // 0 = none
   std::uint32_t bitrate_bps = canopen::kDefaultBitrate;
-  double bus_load_budget = 0.7;  // fraction of the bus the configuration may use (load and cycle)
+  double bus_load_budget = 0.7;  // fraction of the bit rate the configuration may use, per second
+  // Fraction of a SYNC period its worst cycle may take (a deadline: every frame of the cycle out before
+  // the next SYNC). The 15 % left (300 bit times at 2 ms, 1 Mbit/s) hold an error frame and the longest
+  // frame sent again (about 155 bits) with room to spare; the bench's own 2 ms set with the hip robot
+  // takes 80.25 % (docs/drives.md).
+  double bus_cycle_budget = 0.85;
+  // Frames other senders of the bench put on the bus every cycle, as more nodes of the bus-load check
+  // (the hip robot's PDOs, hip/hip_bus_load.h): counted, not configured or watched by the master.
+  std::vector<canopen::NodeLoad> other_bus_traffic{};
   // SDO frames per second budgeted beside the cyclic traffic. 0 by default: configuration runs
-  // before motion, and the figures then match canopen::legbench_default_config (3 drives at 2 ms:
-  // worst cycle 66.75 %); with an allowance one SDO frame may block the SYNC burst (70.25 % then).
+  // before motion, and the drives' figures then match canopen::legbench_default_config (3 drives at
+  // 2 ms: worst cycle 66.75 %); with an allowance one SDO frame may block the SYNC burst (+3.5 %).
   // Low-rate reads while the leg moves (the bench's temperature reads, 12 frames/s) are not counted
   // when each request is sent right after the SYNC (start_sdo), where it cannot block one (docs/drives.md).
   std::uint32_t sdo_frames_per_s_allowance = 0;

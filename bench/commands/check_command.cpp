@@ -23,6 +23,7 @@
 #include <legbench/bench/config/scenario.h>
 #include <legbench/bench/run/acceptance.h>
 #include <legbench/bench/run/events_log.h>
+#include <legbench/bench/run/measured_quantities.h>
 #include <legbench/bench/report/judge_recording.h>
 #include <legbench/bench/report/samples_table.h>
 #include <legbench/bench/report/verdict_text.h>
@@ -56,6 +57,40 @@ bool same_measurement(double a, double b) {
 // Checks that daemons before them did not judge: missing from an older recording's verdict, they are a
 // note, not a difference (the verdict still has to agree).
 constexpr std::array<std::string_view, 2> kChecksNewerThanSomeRecordings{"model_check_coverage", "late_tpdos"};
+
+// What each joint's drive measures, as the recording says (bench/run/measured_quantities.h): the run
+// folder's profiles and features-off lines, the "profile" warnings of the events (a DDS recording's only
+// word on it), and for a recording without profiles those of the bench file given. A quantity the run
+// did not measure has no check here either, as the run had none; one note per joint says so.
+void take_what_the_drives_measured(bench::RunStatistics& statistics, const RecordedRun& run,
+                                   const std::vector<bench::LoggedEvent>& events, const config::BenchConfig* given,
+                                   std::vector<std::string>& notes) {
+  bench::MeasuredQuantities measured;
+  for (int j = 0; j < plant::kJointCount; ++j) {
+    if (run.profiles) {
+      measured.take_profile(j, (*run.profiles)[static_cast<std::size_t>(j)]);
+    } else if (given != nullptr) {
+      measured.take_profile(j, given->node_settings[static_cast<std::size_t>(j)].profile);
+    }
+  }
+  for (const std::string& line : run.features_off) measured.take_feature_off_line(line);
+  for (const bench::LoggedEvent& event : events) {
+    if (event.source == "profile") measured.take_feature_off_line(event.text);
+  }
+  statistics.current_measured = measured.current;
+  statistics.temperature_measured = measured.temperature;
+  for (std::size_t j = 0; j < plant::kJointCount; ++j) {
+    const bool current = measured.current[j];
+    const bool temperature = measured.temperature[j];
+    if (current && temperature) continue;
+    const std::string what = !current && !temperature ? "the motor current and temperature"
+                             : !current               ? "the motor current"
+                                                      : "the motor temperature";
+    notes.push_back(fmt::format("{}: its drive did not measure {} (the run's drive profile and features off): no "
+                                "check of it, as the run had none",
+                                plant::kJointNames[j], what));
+  }
+}
 
 // The daemon's check of this name, if its verdict has one.
 const DaemonCheck* daemon_check(const DaemonVerdict& daemon, std::string_view name) {
@@ -173,6 +208,7 @@ int run_check(const CheckOptions& options) {
 
   bench::RunStatistics statistics;
   std::vector<std::string> notes;
+  take_what_the_drives_measured(statistics, run, events, options.config.empty() ? nullptr : &bench, notes);
   const bool daemon_judged = take_daemon_only_facts(statistics, run.daemon, notes);
   const std::optional<double> safe_stop_s = bench::safe_stop_time_s(events);
   bench::ModelCheckResult model;
@@ -245,8 +281,8 @@ void register_check_command(CLI::App& app, CommandContext& context) {
       ->required()
       ->type_name("DIR");
   check->add_option("--config", options->config,
-                    "The bench file the run was made with (its drive data); default: the built-in drives, as the "
-                    "daemon without --config")
+                    "The bench file the run was made with (its drive data, and for a recording that does not say "
+                    "them its drive profiles); default: the built-in drives, as the daemon without --config")
       ->type_name("BENCH.yaml");
   check->footer(
       "Examples:\n"
@@ -259,8 +295,11 @@ void register_check_command(CLI::App& app, CommandContext& context) {
       "over the gait, current, gait cycles, faults) and computes what the daemon computes from its recording\n"
       "(motor duty, stance force, the model check); overruns, wake-up latency and the plan come from the last\n"
       "RunStatus (a recording) or the report (a run folder), telemetry loss from the seq gaps the recorder saw\n"
-      "(a recording) or the report's count; what only the daemon knew of its recording, what its run folder lost\n"
-      "(recording_complete) and that it could not read it back (recording_judged), from its verdict, noted. Then\n"
+      "(a recording) or the report's count; what the drives could not measure (a cia402 drive's current and\n"
+      "temperature, an optional object missing) from the run folder's features_off and profiles or the events'\n"
+      "profile warnings, so that their checks are left out as the run left them out; what only the daemon knew\n"
+      "of its recording, what its run folder lost (recording_complete) and that it could not read it back\n"
+      "(recording_judged), from its verdict, noted. Then\n"
       "the verdict, and check by check: the same state (ok, FAILED, not judged) and the measured value within 1e-5\n"
       "(relative) + 1e-6; a check not judged here that a daemon from before the not-judged state judged on nothing\n"
       "is a note.\n"

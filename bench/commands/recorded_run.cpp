@@ -180,6 +180,24 @@ void load_run_folder(RecordedRun& run, const fs::path& report) {
   const nlohmann::json& telemetry = json["telemetry"];
   const bool any_written = telemetry.contains("written") && telemetry["written"].is_object() && !telemetry["written"].empty();
   run.telemetry_published = telemetry.contains("published") ? field<bool>(telemetry, "published", report) : any_written;
+  // Reports from before the drive profiles have neither: every drive was an epos4 then.
+  if (json.contains("features_off")) run.features_off = field<std::vector<std::string>>(json, "features_off", report);
+  if (json.contains("bench_config") && json["bench_config"].is_object() && json["bench_config"].contains("profiles")) {
+    const nlohmann::json& profiles = json["bench_config"]["profiles"];
+    std::array<config::DriveProfileKind, plant::kJointCount> kinds{};
+    for (int j = 0; j < plant::kJointCount; ++j) {
+      const std::string key = std::string("bench_config.profiles.") + plant::kJointNames[j];
+      const char* joint = plant::kJointNames[static_cast<std::size_t>(j)];
+      if (!profiles.is_object() || !profiles.contains(joint) || !profiles[joint].is_string()) {
+        throw ConfigError(report.string() + ": no `" + key + "` of the expected type");
+      }
+      const std::string name = profiles[joint].get<std::string>();
+      const std::optional<config::DriveProfileKind> kind = config::drive_profile_named(name);
+      if (!kind) throw ConfigError(report.string() + ": `" + key + "`: '" + name + "' is not a drive profile (epos4 or cia402)");
+      kinds[static_cast<std::size_t>(j)] = *kind;
+    }
+    run.profiles = kinds;
+  }
 }
 
 bool has_samples(const fs::path& dir) { return fs::is_regular_file(dir / "samples.csv"); }

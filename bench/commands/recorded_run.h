@@ -9,16 +9,19 @@
 //   run_status.csv       its last row: planned gait      the report: planned_gait_cycles, loop.overruns,
 //                        cycles, overruns, wake-up       loop.wakeup_latency.p999_us, mode, stop,
 //                        latency p99.9                   telemetry.overflows
-//   recording.json       telemetry_lost (seq gaps),
+//   recording.json       telemetry_lost (seq gaps),    features_off, bench_config.profiles
 //                        run_info (lockstep, period)
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <legbench/bench/config/bench_config.h>
 #include <legbench/bench/telemetry/check_state.h>
+#include <legbench/plant/leg_parameters.h>
 
 namespace legbench::commands {
 
@@ -58,6 +61,11 @@ struct RecordedRun {
   // telemetry.published, or in a report from before it, whether any topic was written).
   bool telemetry_published = true;
   std::vector<std::string> notes;  // what the reader of the check should know, one sentence each
+  // A run folder's word on what its drives could not measure (bench/run/measured_quantities.h): its
+  // `features_off` lines and the drive profiles of its `bench_config` (none in a report from before
+  // them). A DDS recording has neither; its events.log carries the same lines.
+  std::vector<std::string> features_off;
+  std::optional<std::array<config::DriveProfileKind, plant::kJointCount>> profiles;
 };
 
 // Reads the folder (or the one run folder inside it); config::ConfigError naming the file that is missing

@@ -98,13 +98,9 @@ int parse_node(const YamlMap& nodes, std::string_view joint, NodeSettings& out) 
   const int id = integer_in(node, "id", kMinNodeId, kMaxNodeId);
   if (node.has("profile")) {
     const std::string profile = node.string("profile");
-    if (profile == "epos4") {
-      out = default_node_settings(DriveProfileKind::epos4);
-    } else if (profile == "cia402") {
-      out = default_node_settings(DriveProfileKind::cia402);
-    } else {
-      node.fail("profile", "must be epos4 or cia402 (got '" + profile + "'; docs/drive-profiles.md)");
-    }
+    const std::optional<DriveProfileKind> kind = drive_profile_named(profile);
+    if (!kind) node.fail("profile", "must be epos4 or cia402 (got '" + profile + "'; docs/drive-profiles.md)");
+    out = default_node_settings(*kind);
   }
   if (node.has("vendor_id")) out.vendor_id = identity_value(node, "vendor_id");
   if (node.has("product_code")) out.product_code = identity_value(node, "product_code");
@@ -134,6 +130,13 @@ std::string_view to_string(DriveProfileKind profile) {
     case DriveProfileKind::cia402: return "cia402";
   }
   return "epos4";
+}
+
+std::optional<DriveProfileKind> drive_profile_named(std::string_view name) {
+  for (const DriveProfileKind kind : {DriveProfileKind::epos4, DriveProfileKind::cia402}) {
+    if (name == to_string(kind)) return kind;
+  }
+  return std::nullopt;
 }
 
 NodeSettings default_node_settings(DriveProfileKind profile) {

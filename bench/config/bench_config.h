@@ -74,6 +74,7 @@ struct RealtimeSettings {
 // Which drive a node is: what the bench expects of it (bench/run/drive_profile.h).
 enum class DriveProfileKind : std::uint8_t { epos4, cia402 };
 std::string_view to_string(DriveProfileKind profile);
+std::optional<DriveProfileKind> drive_profile_named(std::string_view name);  // "epos4", "cia402"; else none
 
 inline constexpr std::uint32_t kMaxonVendorId = 0x000000FB;
 

@@ -11,6 +11,7 @@
 
 #include <poll.h>
 
+#include <legbench/bench/run/measured_quantities.h>
 #include <legbench/drivers/cia402/objects.h>
 #include <legbench/drivers/hip/hip_bring_up_pdo.h>
 #include <legbench/drivers/hip/hip_time_pdo.h>
@@ -163,13 +164,11 @@ BenchLoop::BenchLoop(const LoopParts& parts, const LoopSettings& settings)
   for (int j = 0; j < kJointCount; ++j) {
     // A generic CiA 402 drive has no standard object legbench relies on for the current or the winding
     // temperature (drive_profile.h): neither is measured, and the report says so.
-    outcome_.statistics.current_measured[j] = measures_current(bench_.node_settings[j].profile);
+    const config::DriveProfileKind profile = bench_.node_settings[j].profile;
+    outcome_.statistics.current_measured[j] = measures_current(profile);
     if (!outcome_.statistics.current_measured[j]) {
-      const std::string node = std::string(kJointNames[j]) + " (node " + std::to_string(bench_.nodes[j]) + ", profile cia402): ";
-      outcome_.features_off.push_back(node + "the motor current is not measured (no standard object): current checks "
-                                             "not measured, the current column 0");
-      outcome_.features_off.push_back(node + "the motor temperature is not read (no standard object): temperature "
-                                             "checks not measured");
+      outcome_.features_off.push_back(current_not_measured_line(j, bench_.nodes[j], profile));
+      outcome_.features_off.push_back(temperature_not_read_line(j, bench_.nodes[j], profile));
       outcome_.statistics.temperature_measured[j] = false;
       temperature_poll_.set_unavailable(j);
     }
@@ -767,6 +766,9 @@ void BenchLoop::push_telemetry(std::int64_t run_time_ns) {
 
 LoopOutcome BenchLoop::run() {
   enter(RunPhase::connect);
+  // What the profiles leave unmeasured, in the events as the probe's findings are: a DDS recording has
+  // no summary.json, and `legbench check` reads them back from either (measured_quantities.h).
+  for (const std::string& line : outcome_.features_off) post_event(telemetry::Severity::warning, "profile", 0, line);
   const bool lockstep = parts_.master.clock().is_lockstep();
   const auto exchange = [&] {
     if (lockstep) {

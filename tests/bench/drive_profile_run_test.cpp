@@ -1,10 +1,11 @@
 // The daemon against drives legbench did not write: the independent CiA 402 slave
 // (tests/support/independent_cia402_slave.h) in a process of its own on a `legbench bus serve` hub, and
-// `legbench run` as a user runs it, all on virtual time (--lockstep; the slave counts its heartbeat and
-// RPDO deadline in SYNC periods then). What each test pins is the drive-profile table
-// (bench/run/drive_profile.h, docs/drive-profiles.md): a required object missing refuses the run
+// `legbench run` as a user runs it, on virtual time (--lockstep; the slave counts its heartbeat and
+// RPDO deadline in SYNC periods then). What each test pins is the drive-profile
+// table (bench/run/drive_profile.h, docs/drive-profiles.md): a required object missing refuses the run
 // before anything is enabled, naming node, object and abort code; an optional one turns its feature
-// off and the report says so.
+// off and the report says so; and `legbench check` of such a run, from its folder and from a
+// `legbench record` recording, leaves out the checks the run left out.
 //
 // The slave has no leg: its position follows the target, its torque is 0. The model check is judged
 // all the same and fails (torque residual = the whole model torque): the bench cannot tell an unloaded
@@ -14,8 +15,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -47,19 +51,32 @@ struct SlaveRun {
   nlohmann::json summary;  // null: no run folder
   std::string bus_log;
   std::string slave_err;
+  fs::path run_folder;   // empty: none
+  fs::path recording;    // `legbench record`'s folder of the run; empty: not recorded
 };
 
-// A hub, the slave on it with `slave_args`, then `legbench run seed_swing` against it.
-SlaveRun run_against_slave(const test::TestDirectory& dir, const std::string& slave_args, const std::string& bench_yaml) {
+struct SlaveBench {
+  std::string slave_args;
+  std::string bench_yaml;  // empty: the built-in bench (profile epos4)
+  bool lockstep = true;    // false: real time, on a paced hub
+  bool record = false;     // `legbench record` on a domain of the test's own (the run then publishes)
+};
+
+// A hub, the slave on it, then `legbench run seed_swing` against it (recorded when asked).
+SlaveRun run_against_slave(const test::TestDirectory& dir, const SlaveBench& bench) {
   SlaveRun run;
   const std::string socket = "/tmp/lb-profile-" + std::to_string(::getpid()) + ".sock";
-  test::LegbenchChild hub({"bus", "serve", "virtual:" + socket, "--no-pacing"}, dir.dir() / "hub.err");
+  // Lockstep needs no pacing (virtual time); real time runs at the real bus's speed.
+  std::vector<std::string> hub_args{"bus", "serve", "virtual:" + socket};
+  if (bench.lockstep) hub_args.emplace_back("--no-pacing");
+  test::LegbenchChild hub(hub_args, dir.dir() / "hub.err");
   if (!hub.started() || !hub.wait_for_stderr("serving")) {
     ADD_FAILURE() << "legbench bus serve did not come up:\n" << hub.stderr_text();
     return run;
   }
   test::BackgroundProcess slave(std::string(LEGBENCH_INDEPENDENT_SLAVE) + " --bus " + shell_quote("virtual:" + socket) +
-                                    " --nodes 1,2,3 --lockstep-period-ms 2 " + slave_args,
+                                    " --nodes 1,2,3 " + (bench.lockstep ? "--lockstep-period-ms 2 " : "") +
+                                    bench.slave_args,
                                 dir.dir(), "slave");
   if (!slave.started() || !slave.wait_for_output("independent slave: nodes", std::chrono::seconds(30))) {
     ADD_FAILURE() << "the slave did not come up:\n" << slave.err();
@@ -67,11 +84,26 @@ SlaveRun run_against_slave(const test::TestDirectory& dir, const std::string& sl
   }
   const fs::path out = dir.dir() / "runs";
   fs::create_directories(out);
+  std::string flags = bench.lockstep ? " --lockstep" : "";
+  std::optional<test::BackgroundProcess> recorder;
+  if (bench.record) {
+    const std::string domain = std::to_string(test::process_test_domain());
+    recorder.emplace(shell_quote(LEGBENCH_CLI) + " record --domain " + domain + " --out " +
+                         shell_quote((dir.dir() / "rec").string()),
+                     dir.dir(), "record");
+    if (!recorder->wait_for_output("recording domain", std::chrono::seconds(30))) {
+      ADD_FAILURE() << "the recorder did not come up:\n" << recorder->err();
+      return run;
+    }
+    flags += " --domain " + domain;
+  } else {
+    flags += " --no-dds";
+  }
   std::string config;
-  if (!bench_yaml.empty()) config = " --config " + shell_quote(dir.write("bench.yaml", bench_yaml));
+  if (!bench.bench_yaml.empty()) config = " --config " + shell_quote(dir.write("bench.yaml", bench.bench_yaml));
   run.cli = test::run_legbench("run " + shell_quote(std::string(LEGBENCH_SOURCE_DIR) + "/scenarios/seed_swing.yaml") +
-                                   " --bus " + shell_quote("virtual:" + socket) + config +
-                                   " --lockstep --no-dds --quiet --out " + shell_quote(out.string()),
+                                   " --bus " + shell_quote("virtual:" + socket) + config + flags + " --quiet --out " +
+                                   shell_quote(out.string()),
                                out);
   slave.terminate();
   (void)slave.wait_for_exit(std::chrono::seconds(10));
@@ -82,8 +114,19 @@ SlaveRun run_against_slave(const test::TestDirectory& dir, const std::string& sl
     if (text.empty()) continue;
     run.summary = nlohmann::json::parse(text);
     run.bus_log = test::read_file(entry.path() / "bus.log");
+    run.run_folder = entry.path();
+  }
+  if (recorder) {
+    // It ends by itself with the run's verdict (bounded only so that a failing test does not hang).
+    const std::optional<int> exit = recorder->wait_for_exit(std::chrono::seconds(60));
+    EXPECT_EQ(exit.value_or(-1), 0) << "the recorder did not end with the verdict:\n" << recorder->err();
+    if (run.summary.is_object()) run.recording = dir.dir() / "rec" / run.summary.value("run_id", std::string());
   }
   return run;
+}
+
+SlaveRun run_against_slave(const test::TestDirectory& dir, const std::string& slave_args, const std::string& bench_yaml) {
+  return run_against_slave(dir, SlaveBench{.slave_args = slave_args, .bench_yaml = bench_yaml});
 }
 
 std::vector<std::string> failed_checks(const SlaveRun& run) { return legbench::test::failed_checks(run.summary); }
@@ -217,6 +260,49 @@ TEST(DriveProfileRun, CALateSegmentedTwiceBootingSlaveStillConfiguresAndRuns) {
   expect_walked(run);
   // Segmented upload responses (scs 2, size indicated, not expedited: 41h) are on the bus.
   EXPECT_NE(run.bus_log.find("581#41"), std::string::npos);
+}
+
+// `legbench check` of a run whose drives lack the optional objects (the cia402 profile's required ones
+// only: current and temperature not measured, five features off), from the run folder and from its
+// `legbench record` recording (which has no summary.json: the events carry the features off): the same
+// checks in the same states as the run, no drive_temperature or current check judged where the run had
+// none. (Before, both were re-judged as an epos4's: drive_temperature_* "judged here, not by the
+// daemon", exit 4.)
+TEST(DriveProfileRun, CheckJudgesARunWithFeaturesOffAsTheRunDid) {
+  const test::TestDirectory dir("profile-check");
+  const SlaveRun run =
+      run_against_slave(dir, SlaveBench{.slave_args = "--objects bench", .bench_yaml = kCia402Bench, .record = true});
+  expect_walked(run);
+  ASSERT_FALSE(run.run_folder.empty());
+  ASSERT_FALSE(run.recording.empty());
+  ASSERT_FALSE(run.summary["features_off"].empty());
+  const auto states_of = [](const nlohmann::json& checks) {
+    std::map<std::string, std::string> states;
+    for (const auto& check : checks) states[check["name"]] = check["state"];
+    return states;
+  };
+  const std::map<std::string, std::string> daemon = states_of(run.summary["verdict"]["checks"]);
+  EXPECT_EQ(daemon.count("drive_temperature_knee"), 0u);
+  // The recording's verdict is the run's.
+  const nlohmann::json acceptance = nlohmann::json::parse(test::read_file(run.recording / "acceptance.json"));
+  EXPECT_EQ(states_of(acceptance["checks"]), daemon);
+  for (const fs::path& folder : {run.run_folder, run.recording}) {
+    const CliRun check = test::run_legbench("check " + shell_quote(folder.string()), dir.dir());
+    EXPECT_EQ(check.exit_code, run.cli.exit_code) << folder << "\n" << check.out << check.err;
+    EXPECT_NE(check.out.find("agrees with the daemon (" + std::to_string(daemon.size()) + " checks"), std::string::npos)
+        << folder << "\n" << check.out;
+    EXPECT_NE(check.out.find("knee: its drive did not measure the motor current and temperature"), std::string::npos)
+        << check.out;
+    EXPECT_EQ(check.out.find("drive_temperature_"), std::string::npos) << check.out;
+    // Every check the run judged, in the run's state, in check's table.
+    for (const auto& [name, state] : daemon) {
+      const std::string shown = state == "passed" ? "ok" : state == "failed" ? "FAILED" : "not judged";
+      const std::size_t at = check.out.find("  " + name + " ");
+      ASSERT_NE(at, std::string::npos) << name << "\n" << check.out;
+      const std::string line = check.out.substr(at, check.out.find('\n', at) - at);
+      EXPECT_NE(line.find(shown), std::string::npos) << line;
+    }
+  }
 }
 
 }  // namespace

@@ -186,8 +186,8 @@ void load_run_folder(RecordedRun& run, const fs::path& report) {
     const nlohmann::json& profiles = json["bench_config"]["profiles"];
     std::array<config::DriveProfileKind, plant::kJointCount> kinds{};
     for (int j = 0; j < plant::kJointCount; ++j) {
-      const std::string key = std::string("bench_config.profiles.") + plant::kJointNames[j];
       const char* joint = plant::kJointNames[static_cast<std::size_t>(j)];
+      const std::string key = std::string("bench_config.profiles.") + joint;
       if (!profiles.is_object() || !profiles.contains(joint) || !profiles[joint].is_string()) {
         throw ConfigError(report.string() + ": no `" + key + "` of the expected type");
       }

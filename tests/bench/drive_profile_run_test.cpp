@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -350,6 +351,18 @@ TEST(DriveProfileRun, CheckJudgesARunWithFeaturesOffAsTheRunDid) {
       EXPECT_NE(line.find(shown), std::string::npos) << line;
     }
   }
+  // A report that names no drive profile there is bad input, named.
+  nlohmann::json tampered = run.summary;
+  tampered["bench_config"]["profiles"]["knee"] = "maxon";
+  {
+    std::ofstream out(run.run_folder / "summary.json");
+    out << tampered.dump(2);
+  }
+  const CliRun bad = test::run_legbench("check " + shell_quote(run.run_folder.string()), dir.dir());
+  EXPECT_EQ(bad.exit_code, 2) << bad.out << bad.err;
+  EXPECT_NE(bad.err.find("summary.json: `bench_config.profiles.knee`: 'maxon' is not a drive profile (epos4 or cia402)"),
+            std::string::npos)
+      << bad.err;
 }
 
 }  // namespace

@@ -184,6 +184,7 @@ struct ServeOptions {
   bool pacing = true;
   double stats_every_s = 0;  // 0: only at exit
   bool quiet = false;
+  std::optional<int> priority;  // SCHED_FIFO of the hub's thread; none: the default policy
 };
 
 // The figures of an interval: b - a, or b alone if the figures were reset in between (`stats reset`).
@@ -234,6 +235,7 @@ int run_serve(const ServeOptions& options) {
   hub_options.socket_path = options.url.substr(kVirtualScheme.size());
   hub_options.bit_rates = {options.bit_rate, options.data_bit_rate};
   hub_options.pacing = options.pacing;
+  hub_options.realtime_priority = options.priority;
 
   StopSignals signals;  // before the hub's thread exists, which then inherits the blocked mask
   std::optional<can::VirtualHub> hub;
@@ -244,6 +246,10 @@ int run_serve(const ServeOptions& options) {
     return kExitBadInput;
   }
   hub->start();
+  if (hub->realtime_error() != 0) {
+    spdlog::warn("the hub runs without real-time priority: SCHED_FIFO {} refused ({})", *options.priority,
+                 std::strerror(hub->realtime_error()));
+  }
   spdlog::info("serving {} (control socket {}) at {}/{} bit/s, pacing {}; stop with Ctrl-C or SIGTERM", options.url,
                hub->control_path(), options.bit_rate, options.data_bit_rate, options.pacing ? "on" : "off");
 
@@ -721,6 +727,11 @@ void register_serve(CLI::App& bus, CommandContext& context) {
       ->check(positive_seconds())
       ->type_name("S");
   serve->add_flag("--quiet,-q", options->quiet, "Print no figures");
+  serve->add_option("--priority", options->priority,
+                    "Run the hub's thread SCHED_FIFO at this priority, as the bus's hardware below a real-time "
+                    "daemon's loop (legbench emulate --serve takes the loop's - 1); refused: a warning, and it runs on")
+      ->check(CLI::Range(1, 99))
+      ->type_name("N");
   serve->footer(
       std::string("Examples:\n"
                   "  legbench bus serve virtual:/tmp/legbench.sock\n"

@@ -68,15 +68,21 @@ SlaveRun run_against_slave(const test::TestDirectory& dir, const SlaveBench& ben
   SlaveRun run;
   const std::string socket = "/tmp/lb-profile-" + std::to_string(::getpid()) + ".sock";
   // Lockstep needs no pacing (virtual time); real time runs at the real bus's speed.
+  // Real time: the hub and the slave SCHED_FIFO below the daemon's loop (80), as the bus's hardware and
+  // a drive's firmware are never late for a busy host (where granted; else they run as they are).
   std::vector<std::string> hub_args{"bus", "serve", "virtual:" + socket};
-  if (bench.lockstep) hub_args.emplace_back("--no-pacing");
+  if (bench.lockstep) {
+    hub_args.emplace_back("--no-pacing");
+  } else {
+    hub_args.insert(hub_args.end(), {"--priority", "79"});
+  }
   test::LegbenchChild hub(hub_args, dir.dir() / "hub.err");
   if (!hub.started() || !hub.wait_for_stderr("serving")) {
     ADD_FAILURE() << "legbench bus serve did not come up:\n" << hub.stderr_text();
     return run;
   }
   test::BackgroundProcess slave(std::string(LEGBENCH_INDEPENDENT_SLAVE) + " --bus " + shell_quote("virtual:" + socket) +
-                                    " --nodes 1,2,3 " + (bench.lockstep ? "--lockstep-period-ms 2 " : "") +
+                                    " --nodes 1,2,3 " + (bench.lockstep ? "--lockstep-period-ms 2 " : "--priority 78 ") +
                                     bench.slave_args,
                                 dir.dir(), "slave");
   if (!slave.started() || !slave.wait_for_output("independent slave: nodes", std::chrono::seconds(30))) {

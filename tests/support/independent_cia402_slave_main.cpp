@@ -4,15 +4,20 @@
 //
 //   independent_cia402_slave --bus virtual:PATH --nodes 1,2,3 [--objects mandatory|bench|full]
 //       [--omit 6072:00]... [--vendor-id 0xABC] [--initial-position N] [--sdo-delay-ms N]
-//       [--segmented-uploads] [--boot-up-twice] [--lockstep-period-ms P]
+//       [--segmented-uploads] [--boot-up-twice] [--lockstep-period-ms P] [--priority N]
 // It says "independent slave: nodes ... up" on stderr once its boot-ups are out; SIGTERM ends it (0).
+// --priority: SCHED_FIFO N, as a drive's firmware answers a SYNC at once however busy the host running
+// the test is (refused: a warning, and it runs on).
 
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <thread>
@@ -54,6 +59,7 @@ int main(int argc, char** argv) {
   std::string bus_url;
   std::vector<int> nodes;
   legbench::test::SlaveOptions base;
+  int priority = 0;  // 0: the default policy
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto next = [&]() -> std::string {
@@ -86,12 +92,23 @@ int main(int argc, char** argv) {
       base.boot_up_twice = true;
     } else if (arg == "--lockstep-period-ms") {
       base.lockstep_period = std::chrono::milliseconds(std::atoi(next().c_str()));
+    } else if (arg == "--priority") {
+      priority = std::atoi(next().c_str());
+      if (priority < 1 || priority > 99) usage("--priority 1..99");
     } else {
       usage("unknown argument " + arg);
     }
   }
   if (bus_url.rfind("virtual:", 0) != 0) usage("--bus virtual:PATH");
   if (nodes.empty()) usage("--nodes N[,N...]");
+  if (priority > 0) {
+    sched_param param{};
+    param.sched_priority = priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+      std::fprintf(stderr, "independent_cia402_slave: SCHED_FIFO %d refused (%s): runs without\n", priority,
+                   std::strerror(errno));
+    }
+  }
   struct sigaction action{};
   action.sa_handler = on_signal;
   sigaction(SIGTERM, &action, nullptr);

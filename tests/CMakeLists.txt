@@ -139,12 +139,15 @@ endif()
 
 # A CiA 402 slave legbench did not write (tests/support/independent_cia402_slave.h): its own object
 # dictionary, SDO server, NMT, PDOs and state machine on the CAN frame type and the hub's client only,
-# in a process of its own, for the tests of the drive profiles (tests/bench/drive_profile_run_test.cpp).
+# in a process of its own, for the tests of the drive profiles (tests/bench/drive_profile_run_test.cpp,
+# tests/bench/realtime/independent_slave_realtime_test.cpp).
 add_executable(independent_cia402_slave support/independent_cia402_slave.cpp support/independent_cia402_slave_main.cpp)
 target_include_directories(independent_cia402_slave PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(independent_cia402_slave PRIVATE legbench_can legbench_warnings)
-add_dependencies(bench_tests independent_cia402_slave)
-target_compile_definitions(bench_tests PRIVATE LEGBENCH_INDEPENDENT_SLAVE="$<TARGET_FILE:independent_cia402_slave>")
+foreach(tests bench_tests realtime_tests)
+  add_dependencies(${tests} independent_cia402_slave)
+  target_compile_definitions(${tests} PRIVATE LEGBENCH_INDEPENDENT_SLAVE="$<TARGET_FILE:independent_cia402_slave>")
+endforeach()
 
 # The install and the Debian package (docs/packaging.md): a staged `cmake --install` run from
 # elsewhere, and the .deb built, unpacked, run and checked by lintian.

@@ -1,7 +1,7 @@
 // The daemon against drives legbench did not write: the independent CiA 402 slave
 // (tests/support/independent_cia402_slave.h) in a process of its own on a `legbench bus serve` hub, and
 // `legbench run` as a user runs it, on virtual time (--lockstep; the slave counts its heartbeat and
-// RPDO deadline in SYNC periods then) and once in real time. What each test pins is the drive-profile
+// RPDO deadline in SYNC periods then; (c) in real time: tests/bench/realtime/). What each test pins is the drive-profile
 // table (bench/run/drive_profile.h, docs/drive-profiles.md): a required object missing refuses the run
 // before anything is enabled, naming node, object and abort code; an optional one turns its feature
 // off and the report says so; and `legbench check` of such a run, from its folder and from a
@@ -31,6 +31,7 @@
 #include "tests/support/background_process.h"
 #include "tests/support/legbench_child.h"
 #include "tests/support/run_command.h"
+#include "tests/support/slave_bench.h"
 #include "tests/support/summary_checks.h"
 #include "tests/support/test_directory.h"
 
@@ -47,93 +48,11 @@ constexpr const char* kCia402Bench =
     "  ankle_pf: {id: 2, profile: cia402}\n"
     "  ankle_ie: {id: 3, profile: cia402}\n";
 
-struct SlaveRun {
-  CliRun cli;
-  nlohmann::json summary;  // null: no run folder
-  std::string bus_log;
-  std::string slave_err;
-  fs::path run_folder;   // empty: none
-  fs::path recording;    // `legbench record`'s folder of the run; empty: not recorded
-};
-
-struct SlaveBench {
-  std::string slave_args;
-  std::string bench_yaml;  // empty: the built-in bench (profile epos4)
-  bool lockstep = true;    // false: real time, on a paced hub
-  bool record = false;     // `legbench record` on a domain of the test's own (the run then publishes)
-};
-
-// A hub, the slave on it, then `legbench run seed_swing` against it (recorded when asked).
-SlaveRun run_against_slave(const test::TestDirectory& dir, const SlaveBench& bench) {
-  SlaveRun run;
-  const std::string socket = "/tmp/lb-profile-" + std::to_string(::getpid()) + ".sock";
-  // Lockstep needs no pacing (virtual time); real time runs at the real bus's speed.
-  // Real time: the hub and the slave SCHED_FIFO below the daemon's loop (80), as the bus's hardware and
-  // a drive's firmware are never late for a busy host (where granted; else they run as they are).
-  std::vector<std::string> hub_args{"bus", "serve", "virtual:" + socket};
-  if (bench.lockstep) {
-    hub_args.emplace_back("--no-pacing");
-  } else {
-    hub_args.insert(hub_args.end(), {"--priority", "79"});
-  }
-  test::LegbenchChild hub(hub_args, dir.dir() / "hub.err");
-  if (!hub.started() || !hub.wait_for_stderr("serving")) {
-    ADD_FAILURE() << "legbench bus serve did not come up:\n" << hub.stderr_text();
-    return run;
-  }
-  test::BackgroundProcess slave(std::string(LEGBENCH_INDEPENDENT_SLAVE) + " --bus " + shell_quote("virtual:" + socket) +
-                                    " --nodes 1,2,3 " + (bench.lockstep ? "--lockstep-period-ms 2 " : "--priority 78 ") +
-                                    bench.slave_args,
-                                dir.dir(), "slave");
-  if (!slave.started() || !slave.wait_for_output("independent slave: nodes", std::chrono::seconds(30))) {
-    ADD_FAILURE() << "the slave did not come up:\n" << slave.err();
-    return run;
-  }
-  const fs::path out = dir.dir() / "runs";
-  fs::create_directories(out);
-  std::string flags = bench.lockstep ? " --lockstep" : "";
-  std::optional<test::BackgroundProcess> recorder;
-  if (bench.record) {
-    const std::string domain = std::to_string(test::process_test_domain());
-    recorder.emplace(shell_quote(LEGBENCH_CLI) + " record --domain " + domain + " --out " +
-                         shell_quote((dir.dir() / "rec").string()),
-                     dir.dir(), "record");
-    if (!recorder->wait_for_output("recording domain", std::chrono::seconds(30))) {
-      ADD_FAILURE() << "the recorder did not come up:\n" << recorder->err();
-      return run;
-    }
-    flags += " --domain " + domain;
-  } else {
-    flags += " --no-dds";
-  }
-  std::string config;
-  if (!bench.bench_yaml.empty()) config = " --config " + shell_quote(dir.write("bench.yaml", bench.bench_yaml));
-  run.cli = test::run_legbench("run " + shell_quote(std::string(LEGBENCH_SOURCE_DIR) + "/scenarios/seed_swing.yaml") +
-                                   " --bus " + shell_quote("virtual:" + socket) + config + flags + " --quiet --out " +
-                                   shell_quote(out.string()),
-                               out);
-  slave.terminate();
-  (void)slave.wait_for_exit(std::chrono::seconds(10));
-  run.slave_err = slave.err();
-  (void)hub.terminate();
-  for (const auto& entry : fs::directory_iterator(out)) {
-    const std::string text = test::read_file(entry.path() / "summary.json");
-    if (text.empty()) continue;
-    run.summary = nlohmann::json::parse(text);
-    run.bus_log = test::read_file(entry.path() / "bus.log");
-    run.run_folder = entry.path();
-  }
-  if (recorder) {
-    // It ends by itself with the run's verdict (bounded only so that a failing test does not hang).
-    const std::optional<int> exit = recorder->wait_for_exit(std::chrono::seconds(60));
-    EXPECT_EQ(exit.value_or(-1), 0) << "the recorder did not end with the verdict:\n" << recorder->err();
-    if (run.summary.is_object()) run.recording = dir.dir() / "rec" / run.summary.value("run_id", std::string());
-  }
-  return run;
-}
+using test::SlaveBench;
+using test::SlaveRun;
 
 SlaveRun run_against_slave(const test::TestDirectory& dir, const std::string& slave_args, const std::string& bench_yaml) {
-  return run_against_slave(dir, SlaveBench{.slave_args = slave_args, .bench_yaml = bench_yaml});
+  return test::run_against_slave(dir, SlaveBench{.slave_args = slave_args, .bench_yaml = bench_yaml});
 }
 
 std::vector<std::string> failed_checks(const SlaveRun& run) { return legbench::test::failed_checks(run.summary); }
@@ -269,53 +188,6 @@ TEST(DriveProfileRun, CALateSegmentedTwiceBootingSlaveStillConfiguresAndRuns) {
   EXPECT_NE(run.bus_log.find("581#41"), std::string::npos);
 }
 
-// (c) in real time: the same quirky slave, `legbench run` without --lockstep on a paced hub. What a
-// loaded 2-core host decides is left out: the timing checks (wake-up latency, overruns, late TPDOs) may
-// fail, and with late TPDOs the following error may; the bench file gives the host's stalls room
-// (missing TPDO1s, overruns in a row, the following-error stop: the slave has no leg to protect). What
-// is asserted is what the slave's quirks could break: configure succeeds (20 ms late SDO answers in
-// real time, a boot-up twice, segmented uploads), the swing is walked to the end without a stop or a
-// fault, and the cia402 profile's check states hold (no current or temperature checks).
-TEST(DriveProfileRun, CInRealTimeALateSegmentedTwiceBootingSlaveStillConfiguresAndRuns) {
-  const test::TestDirectory dir("profile-quirky-realtime");
-  const std::string bench = std::string(kCia402Bench) +
-                            "limits: {missing_tpdo_cycles: 1000, overruns_in_a_row: 100000, following_error_stop_deg: 45}\n";
-  const SlaveRun run = run_against_slave(
-      dir, SlaveBench{.slave_args = "--objects full --sdo-delay-ms 20 --segmented-uploads --boot-up-twice",
-                      .bench_yaml = bench,
-                      .lockstep = false});
-  ASSERT_TRUE(run.summary.is_object()) << "no summary.json; exit " << run.cli.exit_code << ":\n"
-                                       << run.cli.err << "\nslave:\n" << run.slave_err;
-  EXPECT_EQ(run.summary["mode"], "real-time");
-  EXPECT_TRUE(run.summary["stop"].is_null()) << run.summary["stop"].dump();
-  EXPECT_TRUE(run.cli.exit_code == 0 || run.cli.exit_code == 1) << run.cli.err;
-  std::set<std::string> phases;
-  for (const auto& phase : run.summary["phases"]) phases.insert(phase["phase"].get<std::string>());
-  for (const char* phase : {"configure", "home", "enable", "gait", "rest", "disable"}) {
-    EXPECT_EQ(phases.count(phase), 1u) << phase << " missing: " << run.summary["phases"].dump();
-  }
-  std::map<std::string, std::string> state;
-  for (const auto& check : run.summary["verdict"]["checks"]) state[check["name"]] = check["state"];
-  EXPECT_EQ(state["completed"], "passed");
-  EXPECT_EQ(state["faults"], "passed");
-  const std::set<std::string> timing{"overruns", "wakeup_latency_p999", "late_tpdos"};
-  const bool host_was_late = std::any_of(timing.begin(), timing.end(), [&](const std::string& name) {
-    return state.count(name) != 0 && state.at(name) == "failed";
-  });
-  for (const auto& [name, value] : state) {
-    EXPECT_EQ(name.rfind("current_", 0), std::string::npos) << "a cia402 drive's current is not measured";
-    EXPECT_EQ(name.rfind("drive_temperature_", 0), std::string::npos) << "nor its temperature";
-    if (value != "failed" || name.rfind("torque_residual_", 0) == 0 || timing.count(name) != 0) continue;
-    // Judged on measurements a late TPDO made stale: the host's timing, when it was late.
-    if (host_was_late && (name.rfind("following_error_", 0) == 0 || name == "model_check_coverage")) continue;
-    ADD_FAILURE() << name << " failed:\n" << run.summary["verdict"].dump(2);
-  }
-  for (const char* timing_check : {"overruns", "wakeup_latency_p999"}) {
-    EXPECT_EQ(state.count(timing_check), 1u) << timing_check << ": judged in real time";
-  }
-  EXPECT_NE(run.bus_log.find("581#41"), std::string::npos) << "segmented upload responses on the bus";
-}
-
 // `legbench check` of a run whose drives lack the optional objects (the cia402 profile's required ones
 // only: current and temperature not measured, five features off), from the run folder and from its
 // `legbench record` recording (which has no summary.json: the events carry the features off): the same
@@ -325,7 +197,7 @@ TEST(DriveProfileRun, CInRealTimeALateSegmentedTwiceBootingSlaveStillConfiguresA
 TEST(DriveProfileRun, CheckJudgesARunWithFeaturesOffAsTheRunDid) {
   const test::TestDirectory dir("profile-check");
   const SlaveRun run =
-      run_against_slave(dir, SlaveBench{.slave_args = "--objects bench", .bench_yaml = kCia402Bench, .record = true});
+      test::run_against_slave(dir, SlaveBench{.slave_args = "--objects bench", .bench_yaml = kCia402Bench, .record = true});
   expect_walked(run);
   ASSERT_FALSE(run.run_folder.empty());
   ASSERT_FALSE(run.recording.empty());

@@ -1,10 +1,11 @@
 // The daemon against drives legbench did not write: the independent CiA 402 slave
 // (tests/support/independent_cia402_slave.h) in a process of its own on a `legbench bus serve` hub, and
-// `legbench run` as a user runs it, all on virtual time (--lockstep; the slave counts its heartbeat and
-// RPDO deadline in SYNC periods then). What each test pins is the drive-profile table
-// (bench/run/drive_profile.h, docs/drive-profiles.md): a required object missing refuses the run
+// `legbench run` as a user runs it, on virtual time (--lockstep; the slave counts its heartbeat and
+// RPDO deadline in SYNC periods then; (c) in real time: tests/bench/realtime/). What each test pins is the drive-profile
+// table (bench/run/drive_profile.h, docs/drive-profiles.md): a required object missing refuses the run
 // before anything is enabled, naming node, object and abort code; an optional one turns its feature
-// off and the report says so.
+// off and the report says so; and `legbench check` of such a run, from its folder and from a
+// `legbench record` recording, leaves out the checks the run left out.
 //
 // The slave has no leg: its position follows the target, its torque is 0. The model check is judged
 // all the same and fails (torque residual = the whole model torque): the bench cannot tell an unloaded
@@ -14,8 +15,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -26,6 +31,7 @@
 #include "tests/support/background_process.h"
 #include "tests/support/legbench_child.h"
 #include "tests/support/run_command.h"
+#include "tests/support/slave_bench.h"
 #include "tests/support/summary_checks.h"
 #include "tests/support/test_directory.h"
 
@@ -42,48 +48,11 @@ constexpr const char* kCia402Bench =
     "  ankle_pf: {id: 2, profile: cia402}\n"
     "  ankle_ie: {id: 3, profile: cia402}\n";
 
-struct SlaveRun {
-  CliRun cli;
-  nlohmann::json summary;  // null: no run folder
-  std::string bus_log;
-  std::string slave_err;
-};
+using test::SlaveBench;
+using test::SlaveRun;
 
-// A hub, the slave on it with `slave_args`, then `legbench run seed_swing` against it.
 SlaveRun run_against_slave(const test::TestDirectory& dir, const std::string& slave_args, const std::string& bench_yaml) {
-  SlaveRun run;
-  const std::string socket = "/tmp/lb-profile-" + std::to_string(::getpid()) + ".sock";
-  test::LegbenchChild hub({"bus", "serve", "virtual:" + socket, "--no-pacing"}, dir.dir() / "hub.err");
-  if (!hub.started() || !hub.wait_for_stderr("serving")) {
-    ADD_FAILURE() << "legbench bus serve did not come up:\n" << hub.stderr_text();
-    return run;
-  }
-  test::BackgroundProcess slave(std::string(LEGBENCH_INDEPENDENT_SLAVE) + " --bus " + shell_quote("virtual:" + socket) +
-                                    " --nodes 1,2,3 --lockstep-period-ms 2 " + slave_args,
-                                dir.dir(), "slave");
-  if (!slave.started() || !slave.wait_for_output("independent slave: nodes", std::chrono::seconds(30))) {
-    ADD_FAILURE() << "the slave did not come up:\n" << slave.err();
-    return run;
-  }
-  const fs::path out = dir.dir() / "runs";
-  fs::create_directories(out);
-  std::string config;
-  if (!bench_yaml.empty()) config = " --config " + shell_quote(dir.write("bench.yaml", bench_yaml));
-  run.cli = test::run_legbench("run " + shell_quote(std::string(LEGBENCH_SOURCE_DIR) + "/scenarios/seed_swing.yaml") +
-                                   " --bus " + shell_quote("virtual:" + socket) + config +
-                                   " --lockstep --no-dds --quiet --out " + shell_quote(out.string()),
-                               out);
-  slave.terminate();
-  (void)slave.wait_for_exit(std::chrono::seconds(10));
-  run.slave_err = slave.err();
-  (void)hub.terminate();
-  for (const auto& entry : fs::directory_iterator(out)) {
-    const std::string text = test::read_file(entry.path() / "summary.json");
-    if (text.empty()) continue;
-    run.summary = nlohmann::json::parse(text);
-    run.bus_log = test::read_file(entry.path() / "bus.log");
-  }
-  return run;
+  return test::run_against_slave(dir, SlaveBench{.slave_args = slave_args, .bench_yaml = bench_yaml});
 }
 
 std::vector<std::string> failed_checks(const SlaveRun& run) { return legbench::test::failed_checks(run.summary); }
@@ -217,6 +186,61 @@ TEST(DriveProfileRun, CALateSegmentedTwiceBootingSlaveStillConfiguresAndRuns) {
   expect_walked(run);
   // Segmented upload responses (scs 2, size indicated, not expedited: 41h) are on the bus.
   EXPECT_NE(run.bus_log.find("581#41"), std::string::npos);
+}
+
+// `legbench check` of a run whose drives lack the optional objects (the cia402 profile's required ones
+// only: current and temperature not measured, five features off), from the run folder and from its
+// `legbench record` recording (which has no summary.json: the events carry the features off): the same
+// checks in the same states as the run, no drive_temperature or current check judged where the run had
+// none. (Before, both were re-judged as an epos4's: drive_temperature_* "judged here, not by the
+// daemon", exit 4.)
+TEST(DriveProfileRun, CheckJudgesARunWithFeaturesOffAsTheRunDid) {
+  const test::TestDirectory dir("profile-check");
+  const SlaveRun run =
+      test::run_against_slave(dir, SlaveBench{.slave_args = "--objects bench", .bench_yaml = kCia402Bench, .record = true});
+  expect_walked(run);
+  ASSERT_FALSE(run.run_folder.empty());
+  ASSERT_FALSE(run.recording.empty());
+  ASSERT_FALSE(run.summary["features_off"].empty());
+  const auto states_of = [](const nlohmann::json& checks) {
+    std::map<std::string, std::string> states;
+    for (const auto& check : checks) states[check["name"]] = check["state"];
+    return states;
+  };
+  const std::map<std::string, std::string> daemon = states_of(run.summary["verdict"]["checks"]);
+  EXPECT_EQ(daemon.count("drive_temperature_knee"), 0u);
+  // The recording's verdict is the run's.
+  const nlohmann::json acceptance = nlohmann::json::parse(test::read_file(run.recording / "acceptance.json"));
+  EXPECT_EQ(states_of(acceptance["checks"]), daemon);
+  for (const fs::path& folder : {run.run_folder, run.recording}) {
+    const CliRun check = test::run_legbench("check " + shell_quote(folder.string()), dir.dir());
+    EXPECT_EQ(check.exit_code, run.cli.exit_code) << folder << "\n" << check.out << check.err;
+    EXPECT_NE(check.out.find("agrees with the daemon (" + std::to_string(daemon.size()) + " checks"), std::string::npos)
+        << folder << "\n" << check.out;
+    EXPECT_NE(check.out.find("knee: its drive did not measure the motor current and temperature"), std::string::npos)
+        << check.out;
+    EXPECT_EQ(check.out.find("drive_temperature_"), std::string::npos) << check.out;
+    // Every check the run judged, in the run's state, in check's table.
+    for (const auto& [name, state] : daemon) {
+      const std::string shown = state == "passed" ? "ok" : state == "failed" ? "FAILED" : "not judged";
+      const std::size_t at = check.out.find("  " + name + " ");
+      ASSERT_NE(at, std::string::npos) << name << "\n" << check.out;
+      const std::string line = check.out.substr(at, check.out.find('\n', at) - at);
+      EXPECT_NE(line.find(shown), std::string::npos) << line;
+    }
+  }
+  // A report that names no drive profile there is bad input, named.
+  nlohmann::json tampered = run.summary;
+  tampered["bench_config"]["profiles"]["knee"] = "maxon";
+  {
+    std::ofstream out(run.run_folder / "summary.json");
+    out << tampered.dump(2);
+  }
+  const CliRun bad = test::run_legbench("check " + shell_quote(run.run_folder.string()), dir.dir());
+  EXPECT_EQ(bad.exit_code, 2) << bad.out << bad.err;
+  EXPECT_NE(bad.err.find("summary.json: `bench_config.profiles.knee`: 'maxon' is not a drive profile (epos4 or cia402)"),
+            std::string::npos)
+      << bad.err;
 }
 
 }  // namespace

@@ -121,6 +121,8 @@ if(LEGBENCH_BENCHMARKS)
   file(GLOB benchmark_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*_benchmark.cpp)
   if(benchmark_sources)
     add_executable(legbench_benchmarks ${benchmark_sources})
+    # The benchmarks share test headers ("tests/drivers/master/test_slaves.h"), found from the source root.
+    target_include_directories(legbench_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(legbench_benchmarks PRIVATE legbench_bench benchmark::benchmark_main legbench_warnings)
   endif()
 endif()

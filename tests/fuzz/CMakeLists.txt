@@ -26,7 +26,12 @@ set(sanitizers address,undefined)
 # -O1 and line tables only: fast enough to fuzz, quick to compile, and stack traces name file and line.
 add_compile_options(-fsanitize=fuzzer-no-link,${sanitizers} -fno-sanitize-recover=all -fno-omit-frame-pointer
                     -O1 -gline-tables-only -Wall -Wextra -Wpedantic)
-include_directories(${LEGBENCH_ROOT})
+# The project's headers are <legbench/...> (as in the main build, CMakeLists.txt): include/legbench here
+# is a link to the source tree; the source root stays on the path for the tests' own headers.
+set(LEGBENCH_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${LEGBENCH_INCLUDE_ROOT})
+file(CREATE_LINK ${LEGBENCH_ROOT} ${LEGBENCH_INCLUDE_ROOT}/legbench SYMBOLIC)
+include_directories(${LEGBENCH_INCLUDE_ROOT} ${LEGBENCH_ROOT})
 
 # The parsers' own sources, grouped as the product's libraries group them.
 file(GLOB can_sources CONFIGURE_DEPENDS ${LEGBENCH_ROOT}/drivers/can/*.cpp)

@@ -11,6 +11,7 @@
 #include <legbench/bench/telemetry/cyclone_config.h>
 #include <legbench/bench/telemetry/dds_conversion.h>
 #include <legbench/bench/telemetry/dds_entities.h>
+#include <legbench/bench/telemetry/dds_security.h>
 
 namespace legbench::telemetry {
 namespace {
@@ -50,9 +51,7 @@ DdsPublisher::DdsPublisher(TelemetryQueue& queue, DdsPublisherOptions options)
     : queue_(queue), options_(std::move(options)), dds_(std::make_unique<Dds>()) {
   if (options_.run_id.empty()) throw TelemetryError("DdsPublisher: the run id must not be empty");
   ensure_cyclone_config();
-  dds_->participant = DdsEntity(check_entity(dds_create_participant(options_.domain_id, nullptr, nullptr),
-                                             "dds_create_participant on domain " +
-                                                 std::to_string(options_.domain_id)));
+  dds_->participant = DdsEntity(make_participant(options_.domain_id, options_.security));
   for (std::size_t i = 0; i < kTopicCount; ++i) {
     const Topic topic = static_cast<Topic>(i);
     const dds_entity_t dds_topic = create_topic(dds_->participant.get(), topic);

@@ -23,10 +23,12 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include <legbench/bench/telemetry/dds_topics.h>
+#include <legbench/bench/telemetry/security_identity.h>
 #include <legbench/bench/telemetry/telemetry_queue.h>
 
 namespace legbench::telemetry {
@@ -36,6 +38,8 @@ struct DdsPublisherOptions {
   std::string run_id;           // required, not empty
   // How long the writer thread sleeps when both rings are empty: the bound on the delay it adds.
   std::chrono::nanoseconds idle_poll_period = std::chrono::milliseconds(1);
+  // --security DIR: the participant is secured as this role (dds_security.h); none: a plain one.
+  std::optional<SecurityIdentity> security = std::nullopt;
 };
 
 struct DdsPublisherStats {

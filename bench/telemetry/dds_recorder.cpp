@@ -9,6 +9,7 @@
 #include <legbench/bench/telemetry/cyclone_config.h>
 #include <legbench/bench/telemetry/dds_conversion.h>
 #include <legbench/bench/telemetry/dds_entities.h>
+#include <legbench/bench/telemetry/dds_security.h>
 
 namespace legbench::telemetry {
 namespace {
@@ -53,9 +54,7 @@ struct DdsRecorder::Dds {
 
 DdsRecorder::DdsRecorder(DdsRecorderOptions options) : options_(std::move(options)), dds_(std::make_unique<Dds>()) {
   ensure_cyclone_config();
-  dds_->participant = DdsEntity(check_entity(dds_create_participant(options_.domain_id, nullptr, nullptr),
-                                             "dds_create_participant on domain " +
-                                                 std::to_string(options_.domain_id)));
+  dds_->participant = DdsEntity(make_participant(options_.domain_id, options_.security));
   const dds_entity_t participant = dds_->participant.get();
   dds_->waitset = check_entity(dds_create_waitset(participant), "dds_create_waitset");
   for (std::size_t i = 0; i < kTopicCount; ++i) {

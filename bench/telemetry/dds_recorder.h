@@ -18,10 +18,12 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <legbench/bench/telemetry/dds_topics.h>
+#include <legbench/bench/telemetry/security_identity.h>
 #include <legbench/bench/telemetry/telemetry_sample.h>
 
 namespace legbench::telemetry {
@@ -39,6 +41,8 @@ struct Received {
 struct DdsRecorderOptions {
   std::uint32_t domain_id = 0;
   std::string run_id;  // keep only this run's samples; empty: every run's
+  // --security DIR: the participant is secured as this role (dds_security.h); none: a plain one.
+  std::optional<SecurityIdentity> security = std::nullopt;
 };
 
 // What a recorder kept, moved out in one piece (DdsRecorder::take_batch), for a consumer on another

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   register_dashboard_command(app, context);
   register_report_command(app, context);
   register_sweep_command(app, context);
+  register_security_command(app, context);
 
   try {
     app.parse(argc, argv);

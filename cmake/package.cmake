@@ -36,9 +36,11 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 # The shared libraries' packages come from dpkg-shlibdeps on the binary (libddsc0debian, libsimbody,
 # libyaml-cpp, libspdlog, ...), so they follow what it really links; the rest is what it runs or
-# serves: gnuplot for the run figures, Debian's Chart.js for the dashboard's plots.
+# serves: gnuplot for the run figures, Debian's Chart.js for the dashboard's plots. openssl is
+# recommended: `legbench security init` runs it (a secured bench can use files made elsewhere).
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "gnuplot-nox | gnuplot, libjs-chart.js")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "openssl")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "can-utils, rt-tests")
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS OFF)

@@ -116,6 +116,9 @@ endforeach()
 include(fuzz/fuzz_tests.cmake)
 legbench_test_folder(telemetry_tests bench/telemetry legbench_telemetry)
 
+# DDS Security (docs/security.md): real certificates made by `legbench security init`.
+legbench_test_folder(security_tests bench/security legbench_bench CycloneDDS::ddsc nlohmann_json::nlohmann_json)
+
 if(LEGBENCH_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB benchmark_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*_benchmark.cpp)

@@ -36,5 +36,7 @@ void register_dashboard_command(CLI::App& app, CommandContext& context);
 void register_report_command(CLI::App& app, CommandContext& context);
 // `legbench sweep` (sweep_command.cpp): a scenario's lockstep runs over combinations of its values, as one table.
 void register_sweep_command(CLI::App& app, CommandContext& context);
+// `legbench security init` (security_command.cpp): a lab's DDS Security files (docs/security.md).
+void register_security_command(CLI::App& app, CommandContext& context);
 
 }  // namespace legbench::commands

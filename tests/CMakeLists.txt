@@ -116,8 +116,14 @@ endforeach()
 include(fuzz/fuzz_tests.cmake)
 legbench_test_folder(telemetry_tests bench/telemetry legbench_telemetry)
 
-# DDS Security (docs/security.md): real certificates made by `legbench security init`.
+# DDS Security (docs/security.md): real certificates made by `legbench security init`, and each role's
+# participant in a process of its own (secured_dds_peer: Cyclone keeps one set of permissions per
+# domain and process).
+add_executable(secured_dds_peer support/secured_dds_peer_main.cpp)
+target_link_libraries(secured_dds_peer PRIVATE legbench_telemetry legbench_idl CycloneDDS::ddsc legbench_warnings)
 legbench_test_folder(security_tests bench/security legbench_bench CycloneDDS::ddsc nlohmann_json::nlohmann_json)
+add_dependencies(security_tests secured_dds_peer)
+target_compile_definitions(security_tests PRIVATE LEGBENCH_SECURED_DDS_PEER="$<TARGET_FILE:secured_dds_peer>")
 
 if(LEGBENCH_BENCHMARKS)
   find_package(benchmark REQUIRED)

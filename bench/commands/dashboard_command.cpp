@@ -11,11 +11,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <spdlog/spdlog.h>
 
 #include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/security_option.h>
 #include <legbench/bench/commands/stop_signals.h>
 #include <legbench/bench/dashboard/dashboard_server.h>
 #include <legbench/bench/dashboard/dds_feed.h>
@@ -41,6 +43,8 @@ struct DashboardCommandOptions {
   double request_timeout_s = 10.0;
   std::string port_file;
   bool quiet = false;
+  std::string security;         // --security DIR
+  std::string role = "viewer";  // --role: the identity it takes from DIR
 };
 
 // DDS, the files being served, the listening socket: a rough count, for the warning below.
@@ -54,6 +58,14 @@ int run_dashboard(const DashboardCommandOptions& options) {
   StopSignals signals;  // before any thread (stop_signals.h)
   const telemetry::CycloneConfig dds = telemetry::ensure_cyclone_config();
   spdlog::debug("CYCLONEDDS_URI={}", dds.uri);
+
+  std::optional<telemetry::SecurityIdentity> security;
+  try {
+    security = security_identity(options.security, options.role);
+  } catch (const telemetry::SecurityError& error) {
+    std::fprintf(stderr, "legbench dashboard: --security: %s\n", error.what());
+    return kExitBadInput;
+  }
 
   dashboard::DashboardOptions server_options;
   server_options.bind = options.bind;
@@ -101,7 +113,7 @@ int run_dashboard(const DashboardCommandOptions& options) {
   }
   dashboard::DdsFeed feed(
       static_cast<std::uint32_t>(options.domain), [&](telemetry::ReceivedBatch batch) { server->deliver(std::move(batch)); },
-      [&](std::size_t daemons) { server->set_matched_daemons(daemons); });
+      [&](std::size_t daemons) { server->set_matched_daemons(daemons); }, std::move(security));
 
   const std::string host = options.bind == "0.0.0.0" ? "127.0.0.1" : options.bind;
   const std::string url = "http://" + host + ":" + std::to_string(server->port()) + "/" +
@@ -166,11 +178,16 @@ void register_dashboard_command(CLI::App& app, CommandContext& context) {
   command->add_option("--port-file", options->port_file, "Write the port listened on into FILE once listening")
       ->type_name("FILE");
   command->add_flag("--quiet", options->quiet, "Do not print the address");
+  add_security_option(command, options->security, "the --role", /*check_now=*/false);
+  command->add_option("--role", options->role, "With --security: the identity taken from DIR, viewer or operator")
+      ->check(CLI::IsMember({"viewer", "operator"}))
+      ->capture_default_str();
   command->footer(
       "Examples:\n"
       "  legbench dashboard &                                  then open http://127.0.0.1:8080/\n"
       "  legbench run scenarios/acceptance_gait.yaml --lockstep   the page follows the run live\n"
       "  legbench dashboard --bind 0.0.0.0 --token lab-secret  for the lab network (open with ?token=lab-secret)\n"
+      "  legbench dashboard --security /etc/legbench/security  on a secured lab, as its viewer (docs/security.md)\n"
       "\n"
       "Foxglove Studio / Lichtblick: Open connection > Foxglove WebSocket > ws://127.0.0.1:8080 (every legbench topic\n"
       "is a channel, JSON with a schema). Exit status: 0 on SIGINT/SIGTERM; 2 when it cannot listen or has no page.");

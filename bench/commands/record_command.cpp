@@ -19,6 +19,7 @@
 #include <legbench/bench/commands/command.h>
 #include <legbench/bench/commands/progress_line.h>
 #include <legbench/bench/commands/run_recording.h>
+#include <legbench/bench/commands/security_option.h>
 #include <legbench/bench/commands/stop_signals.h>
 #include <legbench/bench/report/verdict_text.h>
 #include <legbench/bench/telemetry/cyclone_config.h>
@@ -38,6 +39,7 @@ struct RecordOptions {
   std::string run;       // empty: every run; the recording ends with the first run's result
   double duration_s = 0;  // 0: no limit
   bool quiet = false;
+  std::string security;  // --security DIR: the recorder is the lab's viewer
 };
 
 // How long the recorder waits for data before it looks at the signals, the clock and the files again.
@@ -126,7 +128,8 @@ int run_record(const RecordOptions& options) {
   const telemetry::CycloneConfig dds = telemetry::ensure_cyclone_config();
   spdlog::debug("CYCLONEDDS_URI={}", dds.uri);
   const auto domain = static_cast<std::uint32_t>(options.domain);
-  telemetry::DdsRecorder recorder({.domain_id = domain, .run_id = options.run});
+  telemetry::DdsRecorder recorder(
+      {.domain_id = domain, .run_id = options.run, .security = security_identity(options.security, "viewer")});
   Recordings recordings(options.out, domain, options.run);
   if (!options.quiet) {
     std::fprintf(stderr, "recording domain %u into %s (%s)\n", domain, options.out.c_str(),
@@ -206,6 +209,7 @@ void register_record_command(CLI::App& app, CommandContext& context) {
       ->check(CLI::PositiveNumber)
       ->type_name("S");
   record->add_flag("--quiet", options->quiet, "No progress and no summary on the terminal");
+  add_security_option(record, options->security, "viewer");
   record->footer(
       "Examples:\n"
       "  legbench record --out recordings &\n"
@@ -215,6 +219,8 @@ void register_record_command(CLI::App& app, CommandContext& context) {
       "      that run only (a late start still gets its events, status, RunInfo and verdict)\n"
       "  legbench check recordings/acceptance_gait-20261214T030000Z-4242\n"
       "      judge the recorded run again and compare with the daemon's verdict\n"
+      "  legbench record --out recordings --security /etc/legbench/security\n"
+      "      on a secured lab: authenticated as the viewer, the samples decrypted (docs/security.md)\n"
       "\n"
       "Each run folder: samples.csv (the daemon's format; wake-up latency and compute time read 0), events.log,\n"
       "run_status.csv, acceptance.json (the daemon's verdict), scenario.yaml, recording.json (seq range, gaps).\n"

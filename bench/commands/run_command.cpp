@@ -24,6 +24,7 @@
 #include <spdlog/spdlog.h>
 
 #include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/security_option.h>
 #include <legbench/bench/commands/stop_signals.h>
 #include <legbench/bench/config/bench_config.h>
 #include <legbench/bench/config/config_error.h>
@@ -84,6 +85,7 @@ struct RunOptions {
   bool no_dds = false;
   std::vector<std::string> faults;
   std::string plant;  // leg overrides for the embedded emulator
+  std::string security;  // --security DIR: the telemetry participant is the lab's service
 };
 
 constexpr std::size_t kContactFeedCapacity = 1024;
@@ -357,7 +359,8 @@ int run_daemon(const RunOptions& options) {
     if (options.lockstep) queue_options.loop_wait_for_space = std::chrono::seconds(1);
     queue = std::make_unique<telemetry::TelemetryQueue>(queue_options);
     publisher = std::make_unique<telemetry::DdsPublisher>(
-        *queue, telemetry::DdsPublisherOptions{.domain_id = static_cast<std::uint32_t>(options.domain), .run_id = run_id});
+        *queue, telemetry::DdsPublisherOptions{.domain_id = static_cast<std::uint32_t>(options.domain), .run_id = run_id,
+                                                     .security = security_identity(options.security, "service")});
     publisher->start();
     // Once, for recordings: what `legbench check` needs to judge the run without the daemon.
     telemetry::RunInfoSample info;
@@ -672,6 +675,7 @@ void register_run_command(CLI::App& app, CommandContext& context) {
   run->add_option("--domain", options->domain, "DDS domain of the telemetry")->check(CLI::Range(0, 232))->capture_default_str();
   run->add_flag("--quiet", options->quiet, "No progress and no summary on the terminal (the logs and the report stay)");
   run->add_flag("--no-dds", options->no_dds, "Publish no telemetry");
+  add_security_option(run, options->security, "service");
   run->add_option("--fault", options->faults,
                   "Inject a fault into the embedded emulator (repeatable), as `legbench emulate --fault`: "
                   "JOINT_OR_NODE:KIND[@TIME_s], e.g. knee:following-error@2.5")

@@ -11,8 +11,9 @@ namespace {
 constexpr auto kWakeUp = std::chrono::milliseconds(20);
 }  // namespace
 
-DdsFeed::DdsFeed(std::uint32_t domain, Deliver deliver, Daemons daemons)
-    : recorder_({.domain_id = domain, .run_id = ""}), deliver_(std::move(deliver)), daemons_(std::move(daemons)) {
+DdsFeed::DdsFeed(std::uint32_t domain, Deliver deliver, Daemons daemons,
+                 std::optional<telemetry::SecurityIdentity> security)
+    : recorder_({.domain_id = domain, .run_id = "", .security = std::move(security)}), deliver_(std::move(deliver)), daemons_(std::move(daemons)) {
   thread_ = std::thread([this] { run(); });
 }
 

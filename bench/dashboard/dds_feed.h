@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <thread>
 
 #include <legbench/bench/telemetry/dds_recorder.h>
@@ -18,8 +19,10 @@ class DdsFeed {
  public:
   using Deliver = std::function<void(telemetry::ReceivedBatch)>;
   using Daemons = std::function<void(std::size_t)>;
-  // TelemetryError when the participant cannot be made.
-  DdsFeed(std::uint32_t domain, Deliver deliver, Daemons daemons);
+  // TelemetryError when the participant cannot be made. `security`: the participant is secured as
+  // that role (bench/telemetry/dds_security.h); none: a plain one.
+  DdsFeed(std::uint32_t domain, Deliver deliver, Daemons daemons,
+          std::optional<telemetry::SecurityIdentity> security = std::nullopt);
   DdsFeed(const DdsFeed&) = delete;
   DdsFeed& operator=(const DdsFeed&) = delete;
   ~DdsFeed();

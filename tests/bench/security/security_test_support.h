@@ -1,6 +1,6 @@
 #pragma once
 // What the DDS Security tests share: a lab made by the real `legbench security init` in the test's
-// folder, and a domain the governance covers.
+// folder, a domain the governance covers, and secured_dds_peer (one role's participant) as a process.
 
 #include <atomic>
 #include <cstdint>
@@ -28,6 +28,17 @@ inline std::filesystem::path make_lab(const std::filesystem::path& dir) {
   const CliRun init = run_legbench("security init " + shell_quote(lab.string()) + " --bench test --days 2", dir);
   EXPECT_EQ(init.exit_code, 0) << init.out << init.err;
   return lab;
+}
+
+// The command line of secured_dds_peer as `role` of `lab` (empty role: a plain participant), with the
+// shipped loopback config as any user's tool would have it.
+inline std::string peer_command(std::uint32_t domain, const std::filesystem::path& lab, const std::string& role,
+                                const std::string& args) {
+  const std::string config = std::string("file://") + LEGBENCH_SOURCE_DIR + "/bench/telemetry/cyclonedds-loopback.xml";
+  std::string command = "env CYCLONEDDS_URI=" + shell_quote(config) + " " + shell_quote(LEGBENCH_SECURED_DDS_PEER) +
+                        " --domain " + std::to_string(domain);
+  if (!role.empty()) command += " --security " + shell_quote(lab.string()) + " --role " + role;
+  return command + " " + args;
 }
 
 }  // namespace legbench::test

@@ -8,6 +8,9 @@
 //   ... topics, readers and writers as usual; access control is by topic name ("legbench/RunRequest")
 //
 // make_participant(domain, std::nullopt) is a plain participant, exactly as without security.
+// A role that may not use a topic gets DDS_RETCODE_NOT_ALLOWED_BY_SECURITY from dds_create_topic (a
+// viewer on legbench/RunRequest) or from dds_create_writer / dds_create_reader (the service writing
+// legbench/RunRequest): that is the "not permitted" of a client (docs/security.md, "Roles").
 // Cyclone's access control keeps one set of permissions per domain in a process (the first secured
 // participant's), so make_participant refuses a second, different identity on a domain the process
 // already uses: a process is one role (run one process per role, as serve/submit/status do).

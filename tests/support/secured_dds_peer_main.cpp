@@ -7,8 +7,9 @@
 //   secured_dds_peer --domain N [--security DIR --role ROLE] --write TOPIC --count K
 //       waits for a matched reader, writes K samples, waits for their acknowledgement:
 //       {"written":K,"matched_readers":M}; exit 0, 5 when no reader matched within --match-seconds (60)
-//   secured_dds_peer ... --read TOPIC [--expect K]
-//       prints "ready", reads until K samples (if given) or SIGTERM: {"received":N,"matched_writers":M}
+//   secured_dds_peer ... --read TOPIC [--expect K] [--seconds S]
+//       prints "ready", reads until K samples (if given), S seconds (if given) or SIGTERM:
+//       {"received":N,"matched_writers":M}
 //   secured_dds_peer ... --discover
 //       prints "ready", until SIGTERM watches discovery: {"participants":P,"publications":W,
 //       "subscriptions":R} (others than itself), and {"seen_topic":"..."} for each endpoint's topic
@@ -53,6 +54,7 @@ struct Options {
   long count = 0;
   long expect = -1;
   long match_seconds = 60;
+  long read_seconds = -1;  // --seconds: a bound for a test whose reader should have been refused
 };
 
 bool parse(int argc, char** argv, Options& o) {
@@ -72,6 +74,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (flag == "--count") o.count = std::strtol(value, nullptr, 10);
     else if (flag == "--expect") o.expect = std::strtol(value, nullptr, 10);
     else if (flag == "--match-seconds") o.match_seconds = std::strtol(value, nullptr, 10);
+    else if (flag == "--seconds") o.read_seconds = std::strtol(value, nullptr, 10);
     else return false;
   }
   return (!o.write_topic.empty()) + (!o.read_topic.empty()) + o.discover == 1;
@@ -138,7 +141,8 @@ int read(dds_entity_t participant, const Options& o) {
     if (n > 0) dds_return_loan(reader, samples, n);
     return n > 0;
   };
-  while (!g_stop && (o.expect < 0 || received < o.expect)) {
+  const dds_time_t end = o.read_seconds < 0 ? DDS_NEVER : dds_time() + DDS_SECS(o.read_seconds);
+  while (!g_stop && (o.expect < 0 || received < o.expect) && dds_time() < end) {
     if (!take()) dds_sleepfor(DDS_MSECS(10));
   }
   // What a writer saw acknowledged before the SIGTERM is in the reader's cache: take it too.

@@ -118,7 +118,8 @@ TEST_F(SecuredParticipants, AViewerReadsTelemetryButNotRequests) {
   EXPECT_EQ(finish(*viewer, false).value("received", -1), 50);
   // Nor may it write telemetry, or read the requests.
   EXPECT_EQ(run_peer("viewer", std::string("--write ") + kJointState + " --count 1").second.value("refused", ""), "writer");
-  EXPECT_EQ(run_peer("viewer", std::string("--read ") + kRunRequest).second.value("refused", ""), "topic");
+  // (--seconds: a reader wrongly made ends, and the test fails, instead of waiting for ever.)
+  EXPECT_EQ(run_peer("viewer", std::string("--read ") + kRunRequest + " --seconds 10").second.value("refused", ""), "topic");
 }
 
 TEST_F(SecuredParticipants, AnUnauthenticatedParticipantDiscoversNoSecuredReaderOrWriter) {

@@ -43,5 +43,7 @@ void register_submit_command(CLI::App& app, CommandContext& context);
 void register_status_command(CLI::App& app, CommandContext& context);
 // `legbench arm` (arm_command.cpp): an operator on the bench host arms a requested run.
 void register_arm_command(CLI::App& app, CommandContext& context);
+// `legbench security init` (security_command.cpp): a lab's DDS Security files (docs/security.md).
+void register_security_command(CLI::App& app, CommandContext& context);
 
 }  // namespace legbench::commands

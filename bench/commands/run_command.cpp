@@ -15,6 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/security_option.h>
 #include <legbench/bench/commands/stop_signals.h>
 #include <legbench/bench/config/bench_config.h>
 #include <legbench/bench/config/yaml_location.h>
@@ -37,6 +38,7 @@ struct RunOptions {
   bool no_dds = false;
   std::vector<std::string> faults;
   std::string plant;  // leg overrides for the embedded emulator
+  std::string security;  // --security DIR: the telemetry participant is the lab's service
 };
 
 // SIGINT / SIGTERM (StopSignals, made before the first thread) become a stop request for the run,
@@ -119,6 +121,7 @@ void register_run_command(CLI::App& app, CommandContext& context) {
   run->add_option("--domain", options->domain, "DDS domain of the telemetry")->check(CLI::Range(0, 232))->capture_default_str();
   run->add_flag("--quiet", options->quiet, "No progress and no summary on the terminal (the logs and the report stay)");
   run->add_flag("--no-dds", options->no_dds, "Publish no telemetry");
+  add_security_option(run, options->security, "service");
   run->add_option("--fault", options->faults,
                   "Inject a fault into the embedded emulator (repeatable), as `legbench emulate --fault`: "
                   "JOINT_OR_NODE:KIND[@TIME_s], e.g. knee:following-error@2.5")

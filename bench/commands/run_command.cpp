@@ -79,6 +79,7 @@ int run_daemon(const RunOptions& options) {
   spec.dds = !options.no_dds;
   spec.progress = !options.quiet;
   spec.faults = options.faults;
+  spec.security = security_identity(options.security, "service");
   if (!options.plant.empty()) {
     spec.plant_text = config::read_config_file(options.plant, options.plant);
     spec.plant_source = options.plant;

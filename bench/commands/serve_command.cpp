@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/security_option.h>
 #include <legbench/bench/commands/stop_signals.h>
 #include <legbench/bench/config/bench_config.h>
 #include <legbench/bench/config/config_error.h>
@@ -30,6 +31,7 @@ struct ServeOptions {
   bool require_arm = false;
   std::string arm_socket;
   std::string arm_group;
+  std::string security;
 };
 
 int serve(const ServeOptions& o) {
@@ -39,12 +41,13 @@ int serve(const ServeOptions& o) {
   if (!o.bus.empty()) options.bench.bus = o.bus;
   if (options.bench.bench.empty()) options.bench.bench = engine::host_bench_name();
   const bool real_bus = options.bench.bus.rfind("socketcan:", 0) == 0;
-  if (real_bus && !o.insecure) {
+  options.security = security_identity(o.security, "service");
+  if (real_bus && !options.security && !o.insecure) {
     throw config::ConfigError("legbench serve: " + options.bench.bus +
-                              " moves a real leg: without DDS Security anyone on the domain could start a run; "
-                              "give --insecure to serve it anyway (every BenchStatus and report then says so)");
+                              " moves a real leg: without DDS Security (--security DIR) anyone on the domain could start a "
+                              "run; give --insecure to serve it anyway (every BenchStatus then says so)");
   }
-  options.insecure = real_bus && o.insecure;
+  options.insecure = real_bus && !options.security;
   options.domain = o.domain;
   options.out = o.out;
   if (options.bench.embedded()) {
@@ -62,7 +65,7 @@ int serve(const ServeOptions& o) {
   options.watchdog_interval = service::systemd_watchdog_interval();
   spdlog::info("serving bench {} on {} (DDS domain {}), runs under {}{}", options.bench.bench,
                options.bench.embedded() ? "the embedded emulator" : options.bench.bus, options.domain, options.out,
-               options.insecure ? "; INSECURE: no DDS Security" : "");
+               options.insecure ? "; INSECURE: no DDS Security" : options.security ? "; DDS Security on" : "");
   return service::run_bench_service(options, stop_signals.fd());
 }
 
@@ -90,6 +93,7 @@ void register_serve_command(CLI::App& app, CommandContext& context) {
                         "Embedded emulator: the scenario whose start pose the emulated leg stands in between runs "
                         "(default: the shipped acceptance gait)")
       ->type_name("SCENARIO.yaml");
+  add_security_option(serve_app, options->security, "service");
   serve_app->add_flag("--require-arm", options->require_arm,
                       "Every requested run waits until an operator arms it on this host (`legbench arm REQUEST_ID`); "
                       "always so on a real bus (socketcan:)");

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/security_option.h>
 #include <legbench/bench/service/service_dds.h>
 
 namespace legbench::commands {
@@ -22,6 +23,7 @@ using namespace std::chrono_literals;
 struct StatusOptions {
   int domain = 0;
   double timeout_s = 3.0;
+  std::string security;
 };
 
 std::string number_or_dash(double value, const char* format) {
@@ -52,7 +54,7 @@ void print(const service::BenchStatusMessage& s) {
 }
 
 int status(const StatusOptions& o) {
-  service::ServiceDds dds(service::Side::client, static_cast<std::uint32_t>(o.domain));
+  service::ServiceDds dds(service::Side::observer, static_cast<std::uint32_t>(o.domain), security_identity(o.security, "viewer"));
   const auto until = std::chrono::steady_clock::now() +
                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(o.timeout_s));
   std::map<std::string, service::BenchStatusMessage> benches;
@@ -86,6 +88,7 @@ void register_status_command(CLI::App& app, CommandContext& context) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str()
       ->type_name("S");
+  add_security_option(status_app, options->security, "viewer");
   status_app->footer("Exit status: 0 a service answered, 2 none did within --timeout.");
   status_app->callback([options, &context] { context.exit_code = status(*options); });
 }

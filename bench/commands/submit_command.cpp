@@ -15,10 +15,12 @@
 #include <fmt/format.h>
 
 #include <legbench/bench/commands/command.h>
+#include <legbench/bench/commands/security_option.h>
 #include <legbench/bench/commands/stop_signals.h>
 #include <legbench/bench/config/yaml_location.h>
 #include <legbench/bench/engine/bench_name.h>
 #include <legbench/bench/service/service_dds.h>
+#include <legbench/bench/telemetry/dds_entities.h>
 
 namespace legbench::commands {
 
@@ -37,6 +39,8 @@ struct SubmitOptions {
   double timeout_s = 10.0;
   bool quiet = false;
   std::string requester;
+  std::string security;
+  std::string role = "ci";
 };
 
 // How long a service that went away (its participant's lease ended) is waited for before giving up.
@@ -95,7 +99,21 @@ int submit(const SubmitOptions& o) {
   request.lockstep = o.lockstep;
   request.faults = o.faults;
 
-  service::ServiceDds dds(service::Side::client, static_cast<std::uint32_t>(o.domain));
+  std::unique_ptr<service::ServiceDds> participant;
+  try {
+    participant = std::make_unique<service::ServiceDds>(service::Side::client, static_cast<std::uint32_t>(o.domain),
+                                                         security_identity(o.security, o.role));
+  } catch (const telemetry::TelemetryError& error) {
+    // A role the lab's permissions do not let write RunRequest (a viewer) gets no topic at all.
+    const std::string what = error.what();
+    if (what.find("Not Allowed By Security") != std::string::npos || what.find("not allowed") != std::string::npos) {
+      std::fprintf(stderr, "legbench submit: not permitted: the %s identity may not request runs (%s)\n", o.role.c_str(),
+                   what.c_str());
+      return kExitBadInput;
+    }
+    throw;
+  }
+  service::ServiceDds& dds = *participant;
   std::string error;
   if (!dds.write(request, &error)) {
     std::fprintf(stderr, "legbench submit: the request could not be written: %s\n", error.c_str());
@@ -199,6 +217,10 @@ void register_submit_command(CLI::App& app, CommandContext& context) {
       ->type_name("S");
   submit_app->add_option("--requester", options->requester, "Who asks, as the service's queue shows it (default: USER@HOST)")
       ->type_name("NAME");
+  add_security_option(submit_app, options->security, "ci", /*check_now=*/false);
+  submit_app->add_option("--role", options->role, "With --security: the identity that asks, ci or operator (viewers may not)")
+      ->check(CLI::IsMember({"ci", "operator", "viewer"}))
+      ->capture_default_str();
   submit_app->add_flag("--quiet", options->quiet, "No progress and no verdict table (the exit code says it)");
   submit_app->footer(
       "Examples:\n"

@@ -237,7 +237,8 @@ RunResult RunEngine::run(RunControl& control) {
     if (spec_.lockstep) queue_options.loop_wait_for_space = std::chrono::seconds(1);
     queue = std::make_unique<telemetry::TelemetryQueue>(queue_options);
     publisher = std::make_unique<telemetry::DdsPublisher>(
-        *queue, telemetry::DdsPublisherOptions{.domain_id = static_cast<std::uint32_t>(spec_.domain), .run_id = run_id});
+        *queue, telemetry::DdsPublisherOptions{.domain_id = static_cast<std::uint32_t>(spec_.domain), .run_id = run_id,
+                                                     .security = spec_.security});
     publisher->start();
     // Once, for recordings: what `legbench check` needs to judge the run without the daemon.
     telemetry::RunInfoSample info;

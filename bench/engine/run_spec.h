@@ -3,10 +3,12 @@
 // RunRequest. The scenario and the leg overrides come as text (read once from their files, or as the
 // request carried them), so that what is parsed is what the run folder keeps.
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/telemetry/security_identity.h>
 
 namespace legbench::engine {
 
@@ -24,6 +26,7 @@ struct RunSpec {
   std::string plant_text;           // a `parameters:` override of the emulated leg; empty: none
   std::string plant_source;         // its file's name
   std::string run_id_prefix;        // empty: the scenario's name
+  std::optional<telemetry::SecurityIdentity> security;  // the telemetry participant's (role service)
 };
 
 }  // namespace legbench::engine

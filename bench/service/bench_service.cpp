@@ -51,7 +51,7 @@ struct Pending {
 class Service {
  public:
   explicit Service(const ServiceOptions& options)
-      : options_(options), dds_(Side::service, static_cast<std::uint32_t>(options.domain)),
+      : options_(options), dds_(Side::service, static_cast<std::uint32_t>(options.domain), options.security),
         event_run_id_("serve-" + options.bench.bench) {
     if (options_.bench.embedded()) {
       const std::string text = config::read_config_file(options_.idle_scenario, options_.idle_scenario);
@@ -169,6 +169,7 @@ class Service {
     spec.out = options_.out;
     spec.domain = options_.domain;
     spec.progress = false;
+    spec.security = options_.security;
     spec.faults = r.faults;
     spec.plant_text = r.plant_yaml;
     spec.plant_source = r.plant_yaml.empty() ? "" : "the request's plant override";

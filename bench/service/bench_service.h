@@ -9,10 +9,12 @@
 
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 
 #include <legbench/bench/config/bench_config.h>
+#include <legbench/bench/telemetry/security_identity.h>
 
 namespace legbench::service {
 
@@ -21,6 +23,7 @@ struct ServiceOptions {
   int domain = 0;
   std::string out = "runs";
   bool insecure = false;              // a real bus without DDS Security: said in every BenchStatus
+  std::optional<telemetry::SecurityIdentity> security;  // the service's identity (and its runs')
   std::string idle_scenario;          // embedded bench: the scenario whose leg stands there between runs
   // sd_notify(3) messages ("READY=1", "STATUS=...", "WATCHDOG=1"); empty: none.
   std::function<void(std::string_view)> notify;

@@ -9,6 +9,7 @@
 
 #include <legbench/bench/telemetry/cyclone_config.h>
 #include <legbench/bench/telemetry/dds_entities.h>
+#include <legbench/bench/telemetry/dds_security.h>
 
 #include "legbench.h"
 
@@ -121,15 +122,20 @@ struct ServiceDds::Entities {
   dds_entity_t run_status = 0;                                     // a client's RunStatus reader
 };
 
-ServiceDds::ServiceDds(Side side, std::uint32_t domain) : entities_(std::make_unique<Entities>()) {
+ServiceDds::ServiceDds(Side side, std::uint32_t domain, const std::optional<telemetry::SecurityIdentity>& security)
+    : entities_(std::make_unique<Entities>()) {
   telemetry::ensure_cyclone_config();
   Entities& e = *entities_;
-  e.participant = DdsEntity(check_entity(dds_create_participant(domain, nullptr, nullptr), "participant"));
+  e.participant = DdsEntity(telemetry::make_participant(domain, security));
   const dds_entity_t p = e.participant.get();
+  e.status_topic = make_topic(p, legbench_msg_BenchStatus_desc, "legbench/BenchStatus", 1);
+  if (side == Side::observer) {
+    e.status = make_reader(p, e.status_topic, 1);
+    return;
+  }
   e.request_topic = make_topic(p, legbench_msg_RunRequest_desc, "legbench/RunRequest", 1);
   e.cancel_topic = make_topic(p, legbench_msg_RunCancel_desc, "legbench/RunCancel", 1);
   e.reply_topic = make_topic(p, legbench_msg_RunReply_desc, "legbench/RunReply", kReplyHistoryDepth);
-  e.status_topic = make_topic(p, legbench_msg_BenchStatus_desc, "legbench/BenchStatus", 1);
   if (side == Side::service) {
     e.request = make_reader(p, e.request_topic, 1);
     e.cancel = make_reader(p, e.cancel_topic, 1);

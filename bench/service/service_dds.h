@@ -12,14 +12,19 @@
 #include <vector>
 
 #include <legbench/bench/service/service_messages.h>
+#include <legbench/bench/telemetry/security_identity.h>
 
 namespace legbench::service {
 
-enum class Side : std::uint8_t { service, client };
+// service: reads requests, writes replies and status. client: writes requests (operator, ci), reads
+// replies, status and progress. observer: reads status only (a viewer may write nothing).
+enum class Side : std::uint8_t { service, client, observer };
 
 class ServiceDds {
  public:
-  ServiceDds(Side side, std::uint32_t domain);
+  // `security`: the participant is secured as that identity (telemetry/dds_security.h); a topic its
+  // permissions refuse is a telemetry::TelemetryError naming it ("Not Allowed By Security").
+  ServiceDds(Side side, std::uint32_t domain, const std::optional<telemetry::SecurityIdentity>& security = std::nullopt);
   ~ServiceDds();
   ServiceDds(const ServiceDds&) = delete;
   ServiceDds& operator=(const ServiceDds&) = delete;

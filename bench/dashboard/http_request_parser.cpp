@@ -69,6 +69,8 @@ HttpParse parse_http_request(std::string_view bytes, const HttpLimits& limits) {
   HttpRequestHead head;
   head.head_bytes = used;
   head.has_body = !parser.is_done();
+  // Beast has checked Content-Length (one value, a number): a body of known length, or chunked.
+  if (head.has_body && !parser.chunked() && parser.content_length()) head.body_bytes = *parser.content_length();
   head.request = parser.release();
   const unsigned version = head.request.version();
   if (version != 10 && version != 11) return error(http::status::http_version_not_supported, "not HTTP/1.0 or 1.1");

@@ -11,6 +11,8 @@
 // server never holds more than head_bytes of a request it has not parsed.
 
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -29,7 +31,10 @@ struct HttpIncomplete {};
 struct HttpRequestHead {
   boost::beast::http::request<boost::beast::http::string_body> request;  // the body is empty
   std::size_t head_bytes = 0;  // the bytes of the head; what follows is the body or the next request
-  bool has_body = false;       // Content-Length > 0 or chunked: the dashboard reads no bodies
+  bool has_body = false;       // Content-Length > 0 or chunked
+  // The body's length when Content-Length gives it (not chunked): the operator actions' bodies are
+  // read only so, and only when they are small (action_requests.h).
+  std::optional<std::uint64_t> body_bytes;
 };
 
 struct HttpRequestError {

@@ -85,9 +85,11 @@ TEST(HttpRequestParser, ABodyIsNoticedNotRead) {
   ASSERT_TRUE(std::holds_alternative<HttpRequestHead>(with_length));
   EXPECT_TRUE(std::get<HttpRequestHead>(with_length).has_body);
   EXPECT_TRUE(std::get<HttpRequestHead>(with_length).request.body().empty());
+  EXPECT_EQ(std::get<HttpRequestHead>(with_length).body_bytes, 5u);
   const HttpParse chunked = parse_http_request("POST / HTTP/1.1\r\nHost: h\r\nTransfer-Encoding: chunked\r\n\r\n");
   ASSERT_TRUE(std::holds_alternative<HttpRequestHead>(chunked));
   EXPECT_TRUE(std::get<HttpRequestHead>(chunked).has_body);
+  EXPECT_FALSE(std::get<HttpRequestHead>(chunked).body_bytes.has_value());  // never read: no length
   const HttpParse empty = parse_http_request("GET / HTTP/1.1\r\nHost: h\r\nContent-Length: 0\r\n\r\n");
   ASSERT_TRUE(std::holds_alternative<HttpRequestHead>(empty));
   EXPECT_FALSE(std::get<HttpRequestHead>(empty).has_body);

@@ -1,6 +1,7 @@
-// `legbench dashboard`: the lab dashboard — a read-only web page over the DDS telemetry of every run
-// on the domain (bench/dashboard/dashboard_server.h), past runs from a runs folder, and Foxglove
-// WebSocket for Foxglove Studio / Lichtblick. Runs until SIGINT / SIGTERM.
+// `legbench dashboard`: the lab dashboard — a web page over the DDS telemetry of every run on the
+// domain (bench/dashboard/dashboard_server.h), the benches of `legbench serve` (bench_feed.h), past
+// runs from a runs folder, and Foxglove WebSocket for Foxglove Studio / Lichtblick. Read-only unless
+// started with an operator token. Runs until SIGINT / SIGTERM.
 
 #include <poll.h>
 #include <sys/resource.h>
@@ -17,6 +18,7 @@
 
 #include <legbench/bench/commands/command.h>
 #include <legbench/bench/commands/stop_signals.h>
+#include <legbench/bench/dashboard/bench_feed.h>
 #include <legbench/bench/dashboard/dashboard_server.h>
 #include <legbench/bench/dashboard/dds_feed.h>
 #include <legbench/bench/telemetry/cyclone_config.h>
@@ -33,6 +35,8 @@ struct DashboardCommandOptions {
   int port = 8080;
   std::string runs = "runs";
   std::string token;
+  std::string operator_token;
+  std::string scenarios;
   std::string web;
   std::string chart_js;
   std::size_t client_queue = 64;
@@ -60,6 +64,8 @@ int run_dashboard(const DashboardCommandOptions& options) {
   server_options.port = static_cast<std::uint16_t>(options.port);
   server_options.token = options.token;
   server_options.runs_dir = options.runs;
+  server_options.operator_token = options.operator_token;
+  if (!options.scenarios.empty()) server_options.scenarios_dir = options.scenarios;
   server_options.web_dir = options.web.empty() ? dashboard::default_web_dir() : fs::path(options.web);
   server_options.chart_js = options.chart_js.empty() ? dashboard::default_chart_js() : fs::path(options.chart_js);
   server_options.client_queue = options.client_queue;
@@ -87,6 +93,15 @@ int run_dashboard(const DashboardCommandOptions& options) {
                  "that, new clients wait until one closes",
                  options.max_connections, files.rlim_cur);
   }
+  if (!options.operator_token.empty() && options.operator_token == options.token) {
+    std::fprintf(stderr, "legbench dashboard: --operator-token must differ from --token (whoever may look is not "
+                         "whoever may start a run)\n");
+    return kExitBadInput;
+  }
+  if (!options.operator_token.empty() && !fs::is_directory(server_options.scenarios_dir)) {
+    spdlog::warn("no scenarios folder {}: the Run form has nothing to offer (--scenarios DIR)",
+                 server_options.scenarios_dir.string());
+  }
   if (!is_loopback(options.bind)) {
     spdlog::warn("the dashboard listens on {}, not only on this machine: anyone who can reach it sees the telemetry{}",
                  options.bind, options.token.empty() ? " (no --token is asked for)" : "");
@@ -102,6 +117,16 @@ int run_dashboard(const DashboardCommandOptions& options) {
   dashboard::DdsFeed feed(
       static_cast<std::uint32_t>(options.domain), [&](telemetry::ReceivedBatch batch) { server->deliver(std::move(batch)); },
       [&](std::size_t daemons) { server->set_matched_daemons(daemons); });
+  auto bench = std::make_unique<dashboard::BenchFeed>(
+      static_cast<std::uint32_t>(options.domain),
+      [&](service::BenchStatusMessage status) { server->deliver_bench(std::move(status)); },
+      [&](service::RunReplyMessage reply) { server->deliver_reply(std::move(reply)); });
+  // The operator's actions go out through the bench feed, which lives until the server has stopped.
+  dashboard::BenchFeed* writer = bench.get();
+  server->set_actions({.submit = [writer](const service::RunRequestMessage& request,
+                                          std::string* error) { return writer->submit(request, error); },
+                       .cancel = [writer](const service::RunCancelMessage& cancel,
+                                          std::string* error) { return writer->cancel(cancel, error); }});
 
   const std::string host = options.bind == "0.0.0.0" ? "127.0.0.1" : options.bind;
   const std::string url = "http://" + host + ":" + std::to_string(server->port()) + "/" +
@@ -118,6 +143,8 @@ int run_dashboard(const DashboardCommandOptions& options) {
   if (!options.quiet) {
     std::fprintf(stdout, "legbench dashboard: %s  (DDS domain %d, past runs from %s; Foxglove: ws://%s:%u)\n", url.c_str(),
                  options.domain, options.runs.c_str(), host.c_str(), server->port());
+    // The operator's link carries the operator token after '#': a browser never sends that part.
+    if (!options.operator_token.empty()) std::fprintf(stdout, "operator: %s#operator=%s\n", url.c_str(), options.operator_token.c_str());
     std::fflush(stdout);
   }
   for (;;) {
@@ -125,7 +152,8 @@ int run_dashboard(const DashboardCommandOptions& options) {
     if (::poll(&fd, 1, 500) > 0 && signals.take() != 0) break;
   }
   spdlog::info("dashboard stopping");
-  server->stop();
+  server->stop();  // first: nothing on its thread uses the bench feed after this
+  bench.reset();   // then: nothing delivers to the server after this
   return kExitOk;
 }
 
@@ -135,7 +163,8 @@ void register_dashboard_command(CLI::App& app, CommandContext& context) {
   auto options = std::make_shared<DashboardCommandOptions>();
   CLI::App* command = app.add_subcommand(
       "dashboard", "Serve the lab dashboard: a live web page of every run on the DDS domain, past runs, and Foxglove "
-                   "WebSocket. Read-only: it sends nothing to a bench.");
+                   "WebSocket, and the benches of `legbench serve`. Read-only unless --operator-token is given: then an operator "
+                   "may start, cancel and arm runs from the page.");
   command->add_option("--domain", options->domain, "DDS domain of the telemetry")->check(CLI::Range(0, 232))->capture_default_str();
   command->add_option("--bind", options->bind, "Address to listen on (anything but loopback prints a warning)")
       ->capture_default_str();
@@ -143,6 +172,14 @@ void register_dashboard_command(CLI::App& app, CommandContext& context) {
   command->add_option("--runs", options->runs, "The run folders to list as past runs")->type_name("DIR")->capture_default_str();
   command->add_option("--token", options->token,
                       "Ask every request for this token (?token=... or \"Authorization: Bearer ...\"), else 401");
+  command->add_option("--operator-token", options->operator_token,
+                      "Allow the operator's actions (Run, Cancel, Arm) to requests carrying this token in the header "
+                      "X-Legbench-Operator (the page takes it from #operator=... in its address); it must differ "
+                      "from --token. Without it every action is 403");
+  command->add_option("--scenarios", options->scenarios,
+                      "The scenarios a run from the page may be (plain *.yaml names in DIR; default: the shipped "
+                      "scenarios folder)")
+      ->type_name("DIR");
   command->add_option("--client-queue", options->client_queue,
                       "Plot/status messages queued per client before the oldest are dropped (and counted)")
       ->check(CLI::Range(1, 100000))
@@ -171,6 +208,7 @@ void register_dashboard_command(CLI::App& app, CommandContext& context) {
       "  legbench dashboard &                                  then open http://127.0.0.1:8080/\n"
       "  legbench run scenarios/acceptance_gait.yaml --lockstep   the page follows the run live\n"
       "  legbench dashboard --bind 0.0.0.0 --token lab-secret  for the lab network (open with ?token=lab-secret)\n"
+      "  legbench dashboard --operator-token op-secret         Run/Cancel on the page opened with #operator=op-secret\n"
       "\n"
       "Foxglove Studio / Lichtblick: Open connection > Foxglove WebSocket > ws://127.0.0.1:8080 (every legbench topic\n"
       "is a channel, JSON with a schema). Exit status: 0 on SIGINT/SIGTERM; 2 when it cannot listen or has no page.");

@@ -9,7 +9,9 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <deque>
 #include <map>
+#include <random>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -19,10 +21,13 @@
 
 #include <boost/asio.hpp>
 #include <boost/beast.hpp>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <legbench/bench/config/data_paths.h>
+#include <legbench/bench/dashboard/action_requests.h>
+#include <legbench/bench/dashboard/bench_json.h>
 #include <legbench/bench/dashboard/confined_directory.h>
 #include <legbench/bench/dashboard/foxglove_protocol.h>
 #include <legbench/bench/dashboard/http_request_parser.h>
@@ -47,6 +52,7 @@ namespace fs = std::filesystem;
 
 std::filesystem::path default_web_dir() { return config::data_path("web"); }
 std::filesystem::path default_chart_js() { return "/usr/share/javascript/chart.js/chart.min.js"; }
+std::filesystem::path default_scenarios_dir() { return config::data_path("scenarios"); }
 
 namespace {
 
@@ -60,6 +66,11 @@ constexpr auto kAcceptBackoff = 100ms;
 constexpr auto kLingerTime = 1s;
 constexpr std::size_t kLingerBytes = 64 * 1024;
 constexpr std::size_t kReadChunkBytes = 4096;
+// The service's replies kept for a page that connects later (the service keeps 32 requests' worth).
+constexpr std::size_t kKeptReplies = 128;
+// The header that carries the operator token (a custom header: a form or a link of another site
+// cannot send it).
+constexpr const char* kOperatorHeader = "X-Legbench-Operator";
 
 // The JSON of the API and the feed: text from run folders and DDS may be any bytes; what is not
 // UTF-8 becomes U+FFFD instead of an exception out of the server's thread.
@@ -153,6 +164,11 @@ class DashboardServer::Impl {
   std::uint16_t port() const { return port_; }
   void deliver(telemetry::ReceivedBatch batch);
   void set_matched_daemons(std::size_t daemons) { matched_daemons_.store(daemons); }
+  void deliver_bench(service::BenchStatusMessage status);
+  void deliver_reply(service::RunReplyMessage reply);
+  void set_actions(BenchActions actions) {
+    net::post(io_, [this, actions = std::move(actions)] { actions_ = actions; });
+  }
 
   const DashboardOptions& options() const { return options_; }
   net::io_context& io() { return io_; }
@@ -161,8 +177,11 @@ class DashboardServer::Impl {
   void add_session(const std::shared_ptr<Session>& session);
   void remove_session(int id) { sessions_.erase(id); }
   std::vector<FeedMessage> snapshot() const { return live_.snapshot(); }
+  // The benches' last status and the replies kept, for a page that has just connected.
+  std::vector<std::string> bench_snapshot() const;
   int next_session_id() { return ++last_session_id_; }
-  Response respond(const http::request<http::string_body>& request);
+  // `client`: the peer's address, for the requester of a run started from the page.
+  Response respond(const http::request<http::string_body>& request, const std::string& client);
   bool authorized(const http::request<http::string_body>& request) const;
 
  private:
@@ -176,6 +195,11 @@ class DashboardServer::Impl {
   void broadcast(const std::vector<FeedMessage>& messages);
   void broadcast_foxglove(const telemetry::ReceivedBatch& batch);
   json clients() const;
+  void broadcast_text(const std::string& text);
+  // POST /api/run, /api/cancel, /api/arm and GET /api/operator, once the read token has been checked.
+  Response operator_action(const http::request<http::string_body>& request, const std::string& path,
+                           const std::string& client);
+  std::string new_request_id();
 
   DashboardOptions options_;
   // Before io_: the sessions that its destructor destroys give their slots back to it.
@@ -192,6 +216,11 @@ class DashboardServer::Impl {
   std::map<int, std::weak_ptr<Session>> sessions_;
   int last_session_id_ = 0;
   std::atomic<std::size_t> matched_daemons_{0};
+  BenchActions actions_;
+  std::map<std::string, std::string> benches_;  // bench -> its last "bench" message
+  std::deque<std::string> replies_;             // the newest kKeptReplies "reply" messages
+  std::mt19937_64 request_ids_{std::random_device{}()};
+  std::uint64_t requests_made_ = 0;
   std::thread thread_;
 };
 
@@ -259,6 +288,7 @@ class Session : public std::enable_shared_from_this<Session> {
                      {"client", id_}}.dump(),
                 false);
       for (const FeedMessage& m : server_.snapshot()) send_text(m.text, false);
+      for (const std::string& m : server_.bench_snapshot()) send_text(m, false);
     } else {
       send_text(foxglove::server_info("legbench-" + std::to_string(id_)), false);
       send_text(foxglove::advertise_all(), false);
@@ -343,7 +373,11 @@ class Session : public std::enable_shared_from_this<Session> {
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
   HttpSession(tcp::socket&& socket, ConnectionSlot slot, DashboardServer::Impl& server)
-      : stream_(std::move(socket)), slot_(std::move(slot)), server_(server) {}
+      : stream_(std::move(socket)), slot_(std::move(slot)), server_(server) {
+    beast::error_code error;
+    const tcp::endpoint peer = stream_.socket().remote_endpoint(error);
+    if (!error) client_ = peer.address().to_string() + ":" + std::to_string(peer.port());
+  }
 
   void run() { next_request(); }
 
@@ -365,8 +399,46 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (error) return;  // closed, reset or timed out: the socket goes with this session
     const std::size_t from = pending_.size();
     pending_.append(chunk_.data(), n);
+    if (body_awaited_) {
+      if (!take_body()) read_some();
+      return;
+    }
     if (head_may_be_in(from) && take_head()) return;
     read_some();
+  }
+
+  // An operator action's body (small, of a known length): read whole before the request is answered,
+  // under the same request timeout as its head.
+  bool take_body() {
+    if (pending_.size() < body_bytes_) return false;
+    body_awaited_ = false;
+    request_.body() = pending_.substr(0, body_bytes_);
+    pending_.erase(0, body_bytes_);
+    answer(false);
+    return true;
+  }
+
+  // A body the dashboard reads: a POST to /api/ with a Content-Length within kMaxActionBodyBytes.
+  // Anything else with a body is answered at once and the connection closed after it (413 / 411 for
+  // an action's body that is too large or has no length).
+  enum class BodyPlan { none, read, too_large, no_length, unread };
+  BodyPlan body_plan(const HttpRequestHead& head) const {
+    if (!head.has_body) return BodyPlan::none;
+    if (request_.method() != http::verb::post || !view(request_.target()).starts_with("/api/")) return BodyPlan::unread;
+    if (!head.body_bytes) return BodyPlan::no_length;
+    if (*head.body_bytes > kMaxActionBodyBytes) return BodyPlan::too_large;
+    return BodyPlan::read;
+  }
+
+  void refuse_body(http::status status, const std::string& reason) {
+    StringResponse response{status, request_.version()};
+    response.set(http::field::server, "legbench dashboard");
+    response.set(http::field::content_type, "text/plain; charset=utf-8");
+    response.set("X-Content-Type-Options", "nosniff");
+    response.keep_alive(false);
+    response.body() = reason + "\n";
+    response.prepare_payload();
+    write(std::make_shared<StringResponse>(std::move(response)));
   }
 
   // Whether parsing is worth it: the end of a head has come (a blank line), or the bytes are past
@@ -418,21 +490,39 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
         return true;
       }
     }
+    switch (body_plan(head)) {
+      case BodyPlan::none: answer(false); return true;
+      case BodyPlan::unread: answer(true); return true;
+      case BodyPlan::no_length: refuse_body(http::status::length_required, "an action's body needs a Content-Length"); return true;
+      case BodyPlan::too_large:
+        refuse_body(http::status::payload_too_large,
+                    "an action's body is at most " + std::to_string(kMaxActionBodyBytes) + " bytes");
+        return true;
+      case BodyPlan::read:
+        body_awaited_ = true;
+        body_bytes_ = static_cast<std::size_t>(*head.body_bytes);
+        if (!take_body()) read_some();
+        return true;
+    }
+    return true;
+  }
+
+  // `body_unread`: the request had a body the dashboard does not read, so the connection's next bytes
+  // are not a request: answered, then closed.
+  void answer(bool body_unread) {
     Response response = respond();
     std::visit(
         [&](auto& r) {
-          // The dashboard reads no request bodies: after one, the connection's bytes are not requests.
-          if (head.has_body) r.keep_alive(false);
+          if (body_unread) r.keep_alive(false);
           write(std::make_shared<std::decay_t<decltype(r)>>(std::move(r)));
         },
         response);
-    return true;
   }
 
   // The server's answer; a 500 for whatever it throws, which would otherwise end the server's thread.
   Response respond() {
     try {
-      return server_.respond(request_);
+      return server_.respond(request_, client_);
     } catch (const std::exception& error) {
       spdlog::error("dashboard: {} {}: {}", view(request_.method_string()), view(request_.target()), error.what());
       StringResponse response{http::status::internal_server_error, request_.version()};
@@ -493,6 +583,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::size_t head_end_scanned_ = 0;  // pending_ before this has no end of a head in it
   std::size_t first_line_bytes_ = 0;  // the request line with its end of line (0: not ended yet)
   std::size_t lingered_bytes_ = 0;
+  bool body_awaited_ = false;  // request_ is an action whose body is still being read
+  std::size_t body_bytes_ = 0;
+  std::string client_ = "unknown";  // the peer's address:port
   http::request<http::string_body> request_;
 };
 
@@ -582,6 +675,39 @@ void DashboardServer::Impl::deliver(telemetry::ReceivedBatch batch) {
     broadcast(out);
     broadcast_foxglove(*batch);
   });
+}
+
+void DashboardServer::Impl::deliver_bench(service::BenchStatusMessage status) {
+  net::post(io_, [this, status = std::move(status)] {
+    std::string text = dump(bench_message(status));
+    broadcast_text(text);
+    benches_[status.bench] = std::move(text);
+  });
+}
+
+void DashboardServer::Impl::deliver_reply(service::RunReplyMessage reply) {
+  net::post(io_, [this, reply = std::move(reply)] {
+    std::string text = dump(reply_message(reply));
+    broadcast_text(text);
+    replies_.push_back(std::move(text));
+    if (replies_.size() > kKeptReplies) replies_.pop_front();
+  });
+}
+
+std::vector<std::string> DashboardServer::Impl::bench_snapshot() const {
+  std::vector<std::string> out;
+  for (const auto& [bench, text] : benches_) out.push_back(text);
+  out.insert(out.end(), replies_.begin(), replies_.end());
+  return out;
+}
+
+// A bench's status and the replies are never dropped for a slow page: they are few, and the panel
+// and the operator's answers must be right.
+void DashboardServer::Impl::broadcast_text(const std::string& text) {
+  const auto data = std::make_shared<const std::string>(text);
+  for (const auto& [id, weak] : sessions_) {
+    if (auto s = weak.lock(); s && s->kind() == Session::Kind::feed) s->send(data, false, false);
+  }
 }
 
 void DashboardServer::Impl::broadcast(const std::vector<FeedMessage>& messages) {
@@ -737,7 +863,7 @@ Response DashboardServer::Impl::file(const http::request<http::string_body>& req
   return response;
 }
 
-Response DashboardServer::Impl::respond(const http::request<http::string_body>& request) {
+Response DashboardServer::Impl::respond(const http::request<http::string_body>& request, const std::string& client) {
   const auto reply = [&](http::status status, std::string body, const std::string& type) {
     StringResponse response{status, request.version()};
     common_headers(response, request, type);
@@ -750,17 +876,26 @@ Response DashboardServer::Impl::respond(const http::request<http::string_body>& 
   };
   const auto api = [&](const json& value) { return reply(http::status::ok, dump(value), "application/json"); };
 
-  if (!authorized(request)) {
+  const RequestTarget target = parse_request_target(view(request.target()));
+  // The page's scripts and style are the same for everyone and hold no data (they are in the
+  // package): a browser loads them without the token, which its <script src> and <link> do not carry.
+  // The page itself (/) still needs the token, and sends it with every API call and its feed.
+  const bool page_file = request.method() == http::verb::get &&
+                         (target.path.starts_with("/static/") || target.path == "/vendor/chart.js");
+  if (!page_file && !authorized(request)) {
     auto response = text(http::status::unauthorized, "a token is needed: ?token=... or \"Authorization: Bearer ...\"");
     response.set(http::field::www_authenticate, "Bearer");
     return response;
   }
+  if (target.path == "/api/run" || target.path == "/api/cancel" || target.path == "/api/arm" ||
+      target.path == "/api/operator") {
+    return operator_action(request, target.path, client);
+  }
   if (request.method() != http::verb::get) {
-    auto response = text(http::status::method_not_allowed, "the dashboard is read-only");
+    auto response = text(http::status::method_not_allowed, "only the operator's actions are POST (/api/run, /api/cancel, /api/arm)");
     response.set(http::field::allow, "GET");
     return response;
   }
-  const RequestTarget target = parse_request_target(view(request.target()));
   const std::vector<std::string> parts = path_parts(target.path);
   if (target.path == "/" || target.path == "/index.html") return file(request, options_.web_dir, {"index.html"}, false);
   if (parts.size() == 2 && parts[0] == "static" && is_run_folder_name(parts[1])) {
@@ -779,6 +914,14 @@ Response DashboardServer::Impl::respond(const http::request<http::string_body>& 
   }
   if (target.path == "/api/live") return api({{"runs", live_.summary()}, {"daemons", matched_daemons_.load()}});
   if (target.path == "/api/clients") return api(clients());
+  if (target.path == "/api/bench") {
+    json benches = json::array();
+    for (const auto& [bench, message] : benches_) benches.push_back(json::parse(message));
+    json replies = json::array();
+    for (const std::string& message : replies_) replies.push_back(json::parse(message));
+    return api({{"benches", std::move(benches)}, {"replies", std::move(replies)},
+                {"operator_actions", !options_.operator_token.empty()}});
+  }
   if (target.path == "/api/runs") return api(list_past_runs(options_.runs_dir));
   if (parts.size() == 3 && parts[0] == "api" && parts[1] == "runs") {
     try {
@@ -795,6 +938,99 @@ Response DashboardServer::Impl::respond(const http::request<http::string_body>& 
   return text(http::status::not_found, "not found: " + std::string(target.path));
 }
 
+std::string DashboardServer::Impl::new_request_id() {
+  // Unguessable enough that one dashboard's ids never meet another's (or a restarted one's) on the
+  // domain, where the service ignores an id it has seen.
+  return fmt::format("dashboard-{:016x}-{}", request_ids_(), ++requests_made_);
+}
+
+Response DashboardServer::Impl::operator_action(const http::request<http::string_body>& request, const std::string& path,
+                                                const std::string& client) {
+  const auto reply = [&](http::status status, const json& value) {
+    StringResponse response{status, request.version()};
+    common_headers(response, request, "application/json");
+    response.body() = dump(value);
+    response.prepare_payload();
+    return response;
+  };
+  const auto refuse = [&](http::status status, const std::string& why) { return reply(status, {{"error", why}}); };
+
+  const bool is_query = path == "/api/operator";
+  if (request.method() != (is_query ? http::verb::get : http::verb::post)) {
+    auto response = refuse(http::status::method_not_allowed, is_query ? "GET only" : "an action is a POST");
+    response.set(http::field::allow, is_query ? "GET" : "POST");
+    return response;
+  }
+  if (options_.operator_token.empty()) {
+    return refuse(http::status::forbidden, "this dashboard is read-only: it was started without --operator-token");
+  }
+  if (!equal_in_constant_time(view(request[kOperatorHeader]), options_.operator_token)) {
+    return refuse(http::status::forbidden, std::string("an action needs the operator token in the header ") + kOperatorHeader);
+  }
+  // A browser says where a request comes from: only the dashboard's own page may act.
+  if (const auto origin = view(request[http::field::origin]); !origin.empty()) {
+    const std::string_view host = view(request[http::field::host]);
+    if (origin != "http://" + std::string(host) && origin != "https://" + std::string(host)) {
+      return refuse(http::status::forbidden, "an action from another origin (" + std::string(origin) + ") is refused");
+    }
+  }
+  if (is_query) {
+    std::vector<std::string> scenarios;
+    if (const auto dir = ConfinedDirectory::open_root(options_.scenarios_dir)) {
+      for (const std::string& name : dir->regular_files()) {
+        if (is_scenario_name(name)) scenarios.push_back(name);
+      }
+    }
+    return reply(http::status::ok, {{"scenarios", scenarios}, {"arm", false}, {"requester", "dashboard:" + client}});
+  }
+  if (!view(request[http::field::content_type]).starts_with("application/json")) {
+    return refuse(http::status::unsupported_media_type, "an action's body is application/json");
+  }
+
+  if (path == "/api/run") {
+    const auto parsed = parse_run_form(request.body());
+    if (const auto* refusal = std::get_if<ActionRefusal>(&parsed)) return refuse(http::status::bad_request, refusal->reason);
+    const RunForm& form = std::get<RunForm>(parsed);
+    OpenRefusal why = OpenRefusal::missing;
+    std::optional<std::string> yaml;
+    if (const auto dir = ConfinedDirectory::open_root(options_.scenarios_dir, &why)) {
+      yaml = dir->read_file(form.scenario, service::kMaxScenarioBytes, &why);
+    }
+    if (!yaml) {
+      return refuse(http::status::not_found, "no scenario " + form.scenario + " in the bench's scenarios folder (or it is over " +
+                                                 std::to_string(service::kMaxScenarioBytes >> 20) + " MiB)");
+    }
+    service::RunRequestMessage run;
+    run.request_id = new_request_id();
+    run.requester = "dashboard:" + client;
+    run.scenario_name = form.scenario;
+    run.scenario_yaml = std::move(*yaml);
+    run.cycles = form.cycles;
+    run.lockstep = form.lockstep;
+    std::string error = "the dashboard has no connection to the benches";
+    if (!actions_.submit || !actions_.submit(run, &error)) {
+      return refuse(http::status::service_unavailable, "the request was not sent: " + error);
+    }
+    spdlog::info("dashboard: {} asked for {} (request {})", run.requester, run.scenario_name, run.request_id);
+    return reply(http::status::accepted, {{"request", run.request_id}, {"requester", run.requester}, {"scenario", form.scenario}});
+  }
+
+  const auto parsed = parse_request_id_form(request.body());
+  if (const auto* refusal = std::get_if<ActionRefusal>(&parsed)) return refuse(http::status::bad_request, refusal->reason);
+  const std::string& request_id = std::get<RequestIdForm>(parsed).request_id;
+  if (path == "/api/arm") {
+    // The service has no operator arming yet (a request would wait in "armed?" until armed).
+    return refuse(http::status::not_implemented, "arming is not available on this bench");
+  }
+  const service::RunCancelMessage cancel{request_id, "dashboard:" + client};
+  std::string error = "the dashboard has no connection to the benches";
+  if (!actions_.cancel || !actions_.cancel(cancel, &error)) {
+    return refuse(http::status::service_unavailable, "the cancel was not sent: " + error);
+  }
+  spdlog::info("dashboard: {} cancelled request {}", cancel.requester, request_id);
+  return reply(http::status::accepted, {{"request", request_id}});
+}
+
 // ---- the facade ---------------------------------------------------------------------------------
 
 DashboardServer::DashboardServer(DashboardOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
@@ -804,6 +1040,9 @@ DashboardServer::~DashboardServer() = default;
 std::uint16_t DashboardServer::port() const { return impl_->port(); }
 void DashboardServer::deliver(telemetry::ReceivedBatch batch) { impl_->deliver(std::move(batch)); }
 void DashboardServer::set_matched_daemons(std::size_t daemons) { impl_->set_matched_daemons(daemons); }
+void DashboardServer::deliver_bench(service::BenchStatusMessage status) { impl_->deliver_bench(std::move(status)); }
+void DashboardServer::deliver_reply(service::RunReplyMessage reply) { impl_->deliver_reply(std::move(reply)); }
+void DashboardServer::set_actions(BenchActions actions) { impl_->set_actions(std::move(actions)); }
 void DashboardServer::stop() { impl_->stop(); }
 
 }  // namespace legbench::dashboard

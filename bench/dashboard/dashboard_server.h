@@ -1,6 +1,7 @@
 #pragma once
 // DashboardServer: the lab dashboard's HTTP + WebSocket server (Boost.Beast, one thread of its own).
-// Read-only: it serves the page and telemetry, and sends nothing to a bench.
+// It serves the page, the telemetry and the benches' status; with an operator token it also takes the
+// operator's actions and hands them to the bench service (bench_feed.h). Without one it is read-only.
 //
 //   GET /                      the page (web/index.html); /static/<file> its other files
 //   GET /vendor/chart.js       Chart.js from Debian's libjs-chart.js (never a CDN: the lab may be offline)
@@ -9,11 +10,20 @@
 //   GET /api/runs/<folder>     one past run: summary, events, plot streams, files
 //   GET /runs/<folder>/<file>  a file of a past run (report, samples.csv, bus.log, figures)
 //   GET /api/clients           the connected clients: queued, sent, dropped
-//   WS  /ws                    the page's live feed (live_runs.h messages, plus
+//   GET /api/bench             the benches' last BenchStatus and the replies heard (bench_json.h)
+//   GET /api/operator          operator only: the scenarios a run may be started with, whether arming is there
+//   POST /api/run              operator only: {"scenario", "lockstep", "cycles"} -> a RunRequest (202)
+//   POST /api/cancel           operator only: {"request"} -> a RunCancel (202)
+//   POST /api/arm              operator only: {"request"} -> 501 until the service has operator arming
+//   WS  /ws                    the page's live feed (live_runs.h and bench_json.h messages, plus
 //                              {"type":"hello"} first and {"type":"client", "drops", "queued"} each second)
 //   WS  any path, subprotocol foxglove.websocket.v1: Foxglove Studio / Lichtblick (foxglove_protocol.h)
 //
 // With a token, every request must carry it (?token=..., or "Authorization: Bearer ..."), else 401.
+// An operator action must also carry the operator token in the header "X-Legbench-Operator" (never a
+// cookie or the URL: a page of another site cannot send that header without a CORS preflight, which
+// this server never grants), come from the dashboard's own origin when the browser says one (Origin),
+// and be application/json; else 403 (415). Without an operator token every action is 403.
 // Files are served only when they are regular files inside their folder, reached without a symlink
 // (confined_directory.h); anything else is 404, as if it were not there.
 // Samples come from another thread through deliver(); the server's own thread does everything else.
@@ -22,10 +32,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
 #include <legbench/bench/dashboard/http_limits.h>
+#include <legbench/bench/service/service_messages.h>
 #include <legbench/bench/telemetry/dds_recorder.h>
 
 namespace legbench::dashboard {
@@ -35,11 +47,22 @@ namespace legbench::dashboard {
 std::filesystem::path default_web_dir();
 // /usr/share/javascript/chart.js/chart.min.js (Debian's libjs-chart.js).
 std::filesystem::path default_chart_js();
+// The shipped scenarios (scenarios/*.yaml of the source tree, share/legbench/scenarios installed).
+std::filesystem::path default_scenarios_dir();
+
+// How the operator's actions reach the benches (BenchFeed in `legbench dashboard`). Called on the
+// server's thread; false: not sent, the reason in the string.
+struct BenchActions {
+  std::function<bool(const service::RunRequestMessage&, std::string*)> submit;
+  std::function<bool(const service::RunCancelMessage&, std::string*)> cancel;
+};
 
 struct DashboardOptions {
   std::string bind = "127.0.0.1";
   std::uint16_t port = 8080;  // 0: any free port (port() tells which)
   std::string token;          // empty: no token asked for
+  std::string operator_token; // empty: read-only, every action 403
+  std::filesystem::path scenarios_dir = default_scenarios_dir();  // what a run from the page may be
   std::filesystem::path runs_dir = "runs";
   std::filesystem::path web_dir = default_web_dir();    // the page's static files
   std::filesystem::path chart_js = default_chart_js();  // Chart.js
@@ -75,6 +98,11 @@ class DashboardServer {
   void deliver(telemetry::ReceivedBatch batch);
   // Thread-safe: the number of daemons (RunStatus writers) the subscriber is matched with.
   void set_matched_daemons(std::size_t daemons);
+  // Thread-safe: a bench's status and the service's replies, from BenchFeed's thread.
+  void deliver_bench(service::BenchStatusMessage status);
+  void deliver_reply(service::RunReplyMessage reply);
+  // Thread-safe: how the operator's actions reach the benches (none until then: 503).
+  void set_actions(BenchActions actions);
   // Thread-safe: stops serving (the destructor does it too).
   void stop();
 

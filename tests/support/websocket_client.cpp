@@ -1,4 +1,4 @@
-// WebSocketClient and http_get over Boost.Beast: see websocket_client.h.
+// WebSocketClient, http_get and http_post over Boost.Beast: see websocket_client.h.
 
 #include "tests/support/websocket_client.h"
 
@@ -25,15 +25,18 @@ std::string lower(std::string text) {
 
 }  // namespace
 
-HttpReply http_get(const std::string& host, std::uint16_t port, const std::string& target,
+namespace {
+
+template <class Request>
+HttpReply exchange(const std::string& host, std::uint16_t port, Request& request,
                    const std::vector<std::pair<std::string, std::string>>& headers) {
   net::io_context io;
   beast::tcp_stream stream(io);
   stream.expires_after(std::chrono::seconds(30));
   stream.connect(tcp::endpoint(net::ip::make_address(host), port));
-  http::request<http::empty_body> request{http::verb::get, target, 11};
   request.set(http::field::host, host + ":" + std::to_string(port));
   for (const auto& [name, value] : headers) request.set(name, value);
+  request.prepare_payload();
   http::write(stream, request);
   beast::flat_buffer buffer;
   http::response<http::string_body> response;
@@ -47,6 +50,21 @@ HttpReply http_get(const std::string& host, std::uint16_t port, const std::strin
   beast::error_code ignored;
   stream.socket().shutdown(tcp::socket::shutdown_both, ignored);
   return reply;
+}
+
+}  // namespace
+
+HttpReply http_get(const std::string& host, std::uint16_t port, const std::string& target,
+                   const std::vector<std::pair<std::string, std::string>>& headers) {
+  http::request<http::empty_body> request{http::verb::get, target, 11};
+  return exchange(host, port, request, headers);
+}
+
+HttpReply http_post(const std::string& host, std::uint16_t port, const std::string& target, const std::string& body,
+                    const std::vector<std::pair<std::string, std::string>>& headers) {
+  http::request<http::string_body> request{http::verb::post, target, 11};
+  request.body() = body;
+  return exchange(host, port, request, headers);
 }
 
 struct WebSocketClient::Impl {

@@ -26,6 +26,10 @@ struct HttpReply {
 HttpReply http_get(const std::string& host, std::uint16_t port, const std::string& target,
                    const std::vector<std::pair<std::string, std::string>>& headers = {});
 
+// POST http://host:port/target with `body` and the extra headers (Content-Length set from the body).
+HttpReply http_post(const std::string& host, std::uint16_t port, const std::string& target, const std::string& body,
+                    const std::vector<std::pair<std::string, std::string>>& headers = {});
+
 struct WebSocketMessage {
   std::string data;
   bool binary = false;

@@ -1,7 +1,8 @@
 // legbench dashboard page: the live feed (/ws, messages of bench/dashboard/live_runs.h) and past runs
 // (/api/runs), drawn with Chart.js. The server already downsampled: each point is the min/max/last of
 // what the loop sent in ~20 ms, so the min/max band keeps spikes visible at a browser's rate.
-// `window.legbench` is the page's state, for the console and for the browser tests.
+// `window.legbench` is the page's state, for the console and for the browser tests. The benches'
+// panels and the operator's actions are bench.js's (window.legbenchBenches).
 'use strict';
 
 (function () {
@@ -254,9 +255,12 @@
 
   // ---- live runs ------------------------------------------------------------------------------
 
+  // A bench service's events between runs come under the run id serve-BENCH: not a run to follow.
   function newestLiveRun() {
     let newest = null;
-    for (const run of state.runs.values()) if (run.state === 'live') newest = run;
+    for (const run of state.runs.values()) {
+      if (run.state === 'live' && !window.legbenchBenches.isBenchEvents(run.id)) newest = run;
+    }
     return newest;
   }
 
@@ -283,7 +287,10 @@
     if (state.mode !== 'live') return;
     const live = newestLiveRun();
     if (live && live.id !== state.shown) showRun(live);
-    else if (!state.shown && state.runs.size) showRun([...state.runs.values()].pop());
+    else if (!state.shown) {
+      const runs = [...state.runs.values()].filter((r) => !window.legbenchBenches.isBenchEvents(r.id));
+      if (runs.length) showRun(runs.pop());
+    }
   }
 
   function listLiveRuns() {
@@ -321,6 +328,11 @@
       state.runs.clear();
       state.shown = null;
       if (state.mode === 'live') showRun(null);
+      window.legbenchBenches.reset();
+      return;
+    }
+    if (m.type === 'bench' || m.type === 'reply') {
+      window.legbenchBenches.take(m);
       return;
     }
     if (m.type === 'client') {
@@ -479,6 +491,7 @@
     }
   }
 
+  window.legbenchBenches.start(state, withToken);  // before route(): it takes #operator= out of the address
   $('live-button').onclick = () => { location.hash = ''; route(); };
   window.addEventListener('hashchange', route);
 

@@ -192,6 +192,8 @@ TEST_F(DashboardServerTest, ATokenIsAskedOfEveryRequest) {
   EXPECT_EQ(test::http_get("127.0.0.1", server.port(), "/?token=wrong").status, 401);
   EXPECT_EQ(test::http_get("127.0.0.1", server.port(), "/?token=lab%20secret").status, 200);
   EXPECT_EQ(test::http_get("127.0.0.1", server.port(), "/api/runs", {{"Authorization", "Bearer lab secret"}}).status, 200);
+  // The page's scripts and style hold no data, and a browser's <script src> cannot carry the token.
+  EXPECT_EQ(test::http_get("127.0.0.1", server.port(), "/static/dashboard.js").status, 200);
   EXPECT_THROW(WebSocketClient(ws(server.port())), std::runtime_error);
   test::WebSocketOptions with_token = ws(server.port(), "/ws?token=lab%20secret");
   WebSocketClient client(with_token);

@@ -1,0 +1,41 @@
+// BenchFeed: see bench_feed.h.
+
+#include <legbench/bench/dashboard/bench_feed.h>
+
+#include <chrono>
+
+#include <legbench/bench/service/service_dds.h>
+
+namespace legbench::dashboard {
+
+namespace {
+// How often the thread looks for status and replies: BenchStatus comes at 1 Hz and on changes, so this
+// is well below what a person notices, and costs nothing between.
+constexpr auto kPollPeriod = std::chrono::milliseconds(50);
+}  // namespace
+
+BenchFeed::BenchFeed(std::uint32_t domain, StatusSink status, ReplySink reply)
+    : dds_(std::make_unique<service::ServiceDds>(service::Side::client, domain)), status_(std::move(status)),
+      reply_(std::move(reply)) {
+  thread_ = std::thread([this] { run(); });
+}
+
+BenchFeed::~BenchFeed() {
+  done_.store(true);
+  thread_.join();
+}
+
+bool BenchFeed::submit(const service::RunRequestMessage& request, std::string* error) { return dds_->write(request, error); }
+
+bool BenchFeed::cancel(const service::RunCancelMessage& cancel, std::string* error) { return dds_->write(cancel, error); }
+
+void BenchFeed::run() {
+  while (!done_.load()) {
+    for (service::BenchStatusMessage& status : dds_->take_status()) status_(std::move(status));
+    for (service::RunReplyMessage& reply : dds_->take_replies()) reply_(std::move(reply));
+    dds_->take_progress();  // the runs' progress comes to the page through DdsFeed, as for any run
+    std::this_thread::sleep_for(kPollPeriod);
+  }
+}
+
+}  // namespace legbench::dashboard

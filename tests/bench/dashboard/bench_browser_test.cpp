@@ -217,7 +217,7 @@ TEST_F(BenchBrowser, ThePanelShowsTheBenchItsDrivesAndItsQueueAndStaysReadOnly) 
   EXPECT_TRUE(eventually("document.querySelector('#benches .queue').textContent === 'queue: empty'", 120s));
 }
 
-TEST_F(BenchBrowser, AnOperatorStartsALockstepRunFromThePageAndSeesItsVerdict) {
+TEST_F(BenchBrowser, AnOperatorStartsALockstepRunFromThePageSeesItsVerdictAndCancelsAnother) {
   // Given a bench service, a dashboard with a read token and an operator token, and the operator's link
   ASSERT_NO_FATAL_FAILURE(start_service());
   ASSERT_NO_FATAL_FAILURE(start_dashboard({"--token", "look", "--operator-token", "act"}));
@@ -274,6 +274,26 @@ TEST_F(BenchBrowser, AnOperatorStartsALockstepRunFromThePageAndSeesItsVerdict) {
   const json arm = evaluate(page_post("arm", {{"request", request}}, "act"));
   EXPECT_EQ(arm.value("status", 0), 501) << arm.dump();
   EXPECT_EQ(arm["answer"].value("error", ""), "arming is not available on this bench");
+
+  // When the operator starts a long real-time run from the form and cancels it with its button
+  ASSERT_TRUE(evaluate("(() => { document.querySelector('#run-lockstep').checked = false;"
+                       " document.querySelector('#run-cycles').value = '200';"
+                       " document.querySelector('#run-submit').click(); return true; })()")
+                  .get<bool>());
+  ASSERT_TRUE(eventually("window.legbench.lastRequest !== " + js_string(request)));
+  const std::string long_request = evaluate("window.legbench.lastRequest").get<std::string>();
+  const std::string long_reply = "window.legbench.requests.get(" + js_string(long_request) + ")";
+  ASSERT_TRUE(eventually(long_reply + ".kind === 'started'", kRunTimeout));
+  ASSERT_TRUE(eventually("document.querySelector('#requests li[data-request=' + JSON.stringify(" + js_string(long_request) +
+                         ") + '] button.cancel-button') !== null"));
+  evaluate("document.querySelector('#requests li[data-request=' + JSON.stringify(" + js_string(long_request) +
+           ") + '] button.cancel-button').click()");
+
+  // Then the run ends in a safe stop (exit code 3, as its `legbench submit` would), not a verdict
+  ASSERT_TRUE(eventually(long_reply + ".kind === 'finished'", kRunTimeout));
+  const json stopped = evaluate(long_reply);
+  EXPECT_EQ(stopped.value("exit_code", 0), 3) << stopped.dump();
+  EXPECT_NE(stopped.value("verdict", "").substr(0, 4), "PASS") << stopped.dump();
   EXPECT_TRUE(page_->exceptions().empty()) << page_->log_text();
 }
 

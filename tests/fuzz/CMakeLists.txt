@@ -80,7 +80,7 @@ legbench_fuzz_target(canopen_decoders LIBRARIES fuzz_can)
 legbench_fuzz_target(sdo_server SOURCES drivers/emulator/object_store.cpp LIBRARIES fuzz_can)
 legbench_fuzz_target(sdo_client LIBRARIES fuzz_can)
 legbench_fuzz_target(dashboard_http SOURCES bench/dashboard/request_target.cpp bench/dashboard/http_request_parser.cpp
-                      LIBRARIES Boost::headers)
+                      bench/dashboard/action_requests.cpp LIBRARIES Boost::headers nlohmann_json::nlohmann_json)
 legbench_fuzz_target(dashboard_websocket SOURCES bench/dashboard/foxglove_protocol.cpp bench/dashboard/sample_json.cpp
                      LIBRARIES Boost::headers nlohmann_json::nlohmann_json)
 # The version the server names in its serverInfo (the main build passes its own).

@@ -1,7 +1,9 @@
 // The dashboard's HTTP requests: any bytes through the server's own request-head parser
 // (bench/dashboard/http_request_parser.h: limits answered with 414/431/400/505), and every head that
 // parses through what the server takes from it (bench/dashboard/request_target.h): the target's path
-// and query, the path's parts, the offered subprotocols, the token comparison.
+// and query, the path's parts, the offered subprotocols, the token comparison; and what follows the head
+// through the operator actions' body parsers (bench/dashboard/action_requests.h): whatever they take
+// is within their bounds, and a scenario is never a path.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -12,6 +14,7 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
 
+#include <legbench/bench/dashboard/action_requests.h>
 #include <legbench/bench/dashboard/http_request_parser.h>
 #include <legbench/bench/dashboard/request_target.h>
 
@@ -54,6 +57,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (dash::equal_in_constant_time(token, view(request[http::field::authorization])) !=
       (token == view(request[http::field::authorization]))) {
     std::abort();
+  }
+
+  const std::string_view body = bytes.substr(head->head_bytes);
+  const auto run_form = dash::parse_run_form(body);
+  if (const auto* run = std::get_if<dash::RunForm>(&run_form)) {
+    if (!dash::is_scenario_name(run->scenario) || run->scenario.find('/') != std::string::npos ||
+        run->cycles > dash::kMaxRunCycles || body.size() > dash::kMaxActionBodyBytes) {
+      std::abort();
+    }
+  }
+  if (const auto parsed_id = dash::parse_request_id_form(body); std::holds_alternative<dash::RequestIdForm>(parsed_id)) {
+    const std::string& id = std::get<dash::RequestIdForm>(parsed_id).request_id;
+    if (id.empty() || id.size() > 200) std::abort();
   }
   return 0;
 }

@@ -32,7 +32,13 @@ bool BenchFeed::cancel(const service::RunCancelMessage& cancel, std::string* err
 void BenchFeed::run() {
   while (!done_.load()) {
     for (service::BenchStatusMessage& status : dds_->take_status()) status_(std::move(status));
-    for (service::RunReplyMessage& reply : dds_->take_replies()) reply_(std::move(reply));
+    for (service::RunReplyMessage& reply : dds_->take_replies()) {
+      // Its last reply: the request is not kept in this long-lived writer's history (service_dds.h).
+      if (reply.kind == service::ReplyKind::finished || reply.kind == service::ReplyKind::refused) {
+        dds_->forget_request(reply.request_id);
+      }
+      reply_(std::move(reply));
+    }
     dds_->take_progress();  // the runs' progress comes to the page through DdsFeed, as for any run
     std::this_thread::sleep_for(kPollPeriod);
   }

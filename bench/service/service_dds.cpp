@@ -239,6 +239,16 @@ void ServiceDds::forget(const std::string& request_id) {
   (void)dds_unregister_instance(entities_->reply, &key);
 }
 
+void ServiceDds::forget_request(const std::string& request_id) {
+  const std::string none;
+  legbench_msg_RunRequest request{};
+  request.request_id = writable(request_id);
+  request.requester = request.scenario_name = request.scenario_yaml = request.plant_yaml = writable(none);
+  (void)dds_unregister_instance(entities_->request, &request);  // not this writer's: an error, ignored
+  legbench_msg_RunCancel cancel{writable(request_id), writable(none)};
+  (void)dds_unregister_instance(entities_->cancel, &cancel);
+}
+
 std::vector<RunRequestMessage> ServiceDds::take_requests() {
   std::vector<RunRequestMessage> out;
   take_all<legbench_msg_RunRequest>(entities_->request, out, [](const legbench_msg_RunRequest& m) {

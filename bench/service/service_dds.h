@@ -29,6 +29,10 @@ class ServiceDds {
   bool write(const RunCancelMessage& cancel, std::string* error = nullptr);
   std::vector<RunReplyMessage> take_replies();
   std::vector<BenchStatusMessage> take_status();
+  // A request whose last reply has come (finished, refused): its RunRequest and RunCancel instances
+  // are unregistered, so that a long-lived client (the dashboard) keeps no history of them and a
+  // service started later, which does not know the id, is not handed the request again to run.
+  void forget_request(const std::string& request_id);
   // The runs' progress (the telemetry topic legbench/RunStatus): run id, phase, 0..1.
   struct RunProgressMessage {
     std::string run_id;

@@ -133,5 +133,59 @@ TEST(DashboardActions, AReadOnlyDashboardRefusesEveryAction) {
   EXPECT_EQ(json::parse(bench.body)["operator_actions"], false);
 }
 
+// The dashboard lives longer than any request: one that has finished must not stay in its writer's
+// history, where a service started later (which does not know the id) would take it and run it again.
+TEST(DashboardActions, ARestartedServiceIsNotHandedAFinishedRequestAgain) {
+  const TestDirectory dir("dashboard_restart_");
+  const std::uint32_t domain = process_test_domain();
+  const auto serve = [&](const std::string& name) {
+    return std::make_unique<BackgroundProcess>(shell_quote(LEGBENCH_CLI) + " serve --domain " + std::to_string(domain) +
+                                                   " --out " + shell_quote((dir.dir() / name).string()),
+                                               dir.dir(), name);
+  };
+  auto first = serve("first");
+  ASSERT_TRUE(first->wait_for_output("bench idle", 120000ms)) << first->err();
+  std::vector<std::string> argv{LEGBENCH_CLI, "dashboard", "--domain", std::to_string(domain), "--port", "0",
+                                "--port-file", (dir.dir() / "port").string(), "--operator-token", "act"};
+  commands::ChildProcess dashboard(argv, dir.dir() / "dashboard.out", dir.dir() / "dashboard.err");
+  const auto bound = std::chrono::steady_clock::now() + 60s;
+  while (read_file(dir.dir() / "port").empty() && std::chrono::steady_clock::now() < bound) std::this_thread::sleep_for(50ms);
+  ASSERT_FALSE(read_file(dir.dir() / "port").empty()) << read_file(dir.dir() / "dashboard.err");
+  const auto port = static_cast<std::uint16_t>(std::stoi(read_file(dir.dir() / "port")));
+
+  // Given a request from the dashboard that ran to its end, and whose end the dashboard has heard
+  const HttpReply sent = http_post("127.0.0.1", port, "/api/run", kRun, kOperator);
+  ASSERT_EQ(sent.status, 202) << sent.body;
+  const std::string request = json::parse(sent.body)["request"].get<std::string>();
+  ASSERT_TRUE(first->wait_for_output("request " + request + ": finished", 240000ms)) << first->err();
+  const auto heard = [&] {
+    const json bench = json::parse(http_get("127.0.0.1", port, "/api/bench").body);
+    for (const json& reply : bench["replies"]) {
+      if (reply["request"] == request && reply["kind"] == "finished") return true;
+    }
+    return false;
+  };
+  const auto heard_bound = std::chrono::steady_clock::now() + 60s;
+  while (!heard() && std::chrono::steady_clock::now() < heard_bound) std::this_thread::sleep_for(100ms);
+  ASSERT_TRUE(heard());
+  first->terminate();
+  ASSERT_TRUE(first->wait_for_exit(60000ms).has_value()) << first->err();
+
+  // When the service starts again and runs another request (after it has matched the dashboard)
+  auto second = serve("second");
+  ASSERT_TRUE(second->wait_for_output("bench idle", 120000ms)) << second->err();
+  const CliRun probe = run_command(shell_quote(LEGBENCH_CLI) + " submit " +
+                                       shell_quote(std::string(LEGBENCH_SOURCE_DIR) + "/scenarios/acceptance_gait.yaml") +
+                                       " --lockstep --cycles 1 --timeout 60 --domain " + std::to_string(domain),
+                                   dir.dir());
+  EXPECT_EQ(probe.exit_code, 0) << probe.err;
+  second->terminate();
+  ASSERT_TRUE(second->wait_for_exit(60000ms).has_value()) << second->err();
+
+  // Then it never took the dashboard's finished request
+  EXPECT_EQ(second->err().find("request " + request), std::string::npos) << second->err();
+  EXPECT_NE(second->err().find(" from "), std::string::npos) << second->err();  // it took the probe
+}
+
 }  // namespace
 }  // namespace legbench::test

@@ -34,10 +34,12 @@ void RunProgress::run() {
   const auto start = std::chrono::steady_clock::now();
   auto next_line = start;
   timing::CycleStatsReader reader;
-  for (;;) {
+  for (bool last = false; !last;) {
     {
       std::unique_lock lock(mutex_);
-      if (wake_.wait_for(lock, 500ms, [this] { return done_; })) return;
+      // Woken at the end: one last RunStatus with the loop's final state (a run shorter than the
+      // period still has one), then out.
+      last = wake_.wait_for(lock, 500ms, [this] { return done_; });
     }
     timing::CycleSummary summary;
     const bool have = reader.read(loop_.cycle_stats(), summary);
@@ -61,7 +63,7 @@ void RunProgress::run() {
       }
       telemetry_->post(status);
     }
-    if (!print_) continue;
+    if (!print_ || last) continue;
     const auto now = std::chrono::steady_clock::now();
     if (!tty_ && now < next_line) continue;
     next_line = now + 5s;

@@ -40,6 +40,7 @@ legbench_test_folder(bench_tests bench legbench_bench)
 legbench_test_folder(run_tests bench/run legbench_bench)
 # The dashboard: its server, its feed and Foxglove over real WebSockets, and its page in headless Chromium.
 legbench_test_folder(dashboard_tests bench/dashboard legbench_bench legbench_web_test_support nlohmann_json::nlohmann_json)
+target_sources(dashboard_tests PRIVATE bench/dashboard/dashboard_page.cpp)  # the page in Chromium, shared by the browser tests
 legbench_test_folder(timing_tests bench/timing legbench_timing)
 # The bench as a service: `legbench serve`, `submit`, `status` as real processes.
 legbench_test_folder(service_tests bench/service legbench_bench nlohmann_json::nlohmann_json)

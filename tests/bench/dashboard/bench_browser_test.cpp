@@ -19,6 +19,7 @@
 
 #include <legbench/bench/commands/child_process.h>
 #include "tests/support/background_process.h"
+#include "tests/bench/dashboard/dashboard_page.h"
 #include "tests/support/headless_chromium.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
@@ -80,15 +81,15 @@ class BenchBrowser : public ::testing::Test {
   }
 
   void TearDown() override {
-    if (HasFailure() && page_) {
+    if (HasFailure() && view_ && view_->is_open()) {
       std::printf("[ browser  ] the page at the end:\n%s\nits log:\n%s\nthe dashboard's stderr:\n%s\n", state().c_str(),
-                  page_->log_text().c_str(), read_file(out_ / "dashboard.err").c_str());
+                  view_->page().log_text().c_str(), read_file(out_ / "dashboard.err").c_str());
       try {
-        page_->save_screenshot(out_ / "failure.png");
+        view_->page().save_screenshot(out_ / "failure.png");
       } catch (const std::exception&) {  // the page is gone: its log above says why
       }
     }
-    if (page_) page_->close_browser();
+    if (view_ && view_->is_open()) view_->page().close_browser();
     if (service_) {
       service_->terminate();
       service_->wait_for_exit(60000ms);
@@ -119,41 +120,26 @@ class BenchBrowser : public ::testing::Test {
   }
 
   void open_page(const std::string& url) {
-    const fs::path profile = dir_.dir() / "chromium-profile";
-    chromium_process_ = std::make_unique<ChildProcess>(
-        headless_chromium_argv({.chromium = chromium_, .user_data_dir = profile, .width = kWidth, .height = kHeight}),
-        out_ / "chromium.out", out_ / "chromium.err");
-    try {
-      page_ = std::make_unique<DevToolsPage>(profile, Viewport{kWidth, kHeight}, kStartTimeout);
-      page_->navigate(url);
-    } catch (const std::exception& error) {
-      FAIL() << error.what() << "\nChromium's stderr:\n" << read_file(out_ / "chromium.err");
-    }
+    view_ = std::make_unique<DashboardPage>(chromium_, out_, kPageState, Viewport{kWidth, kHeight});
+    ASSERT_NO_FATAL_FAILURE(view_->open(url, dir_.dir() / "chromium-profile", kStartTimeout));
     ASSERT_TRUE(eventually("window.legbench && window.legbench.connected === true"));
   }
 
   std::string state() const {
     try {
-      return page_->evaluate(kPageState).get<std::string>();
+      return view_->page().evaluate(kPageState).get<std::string>();
     } catch (const std::exception& error) {
       return std::string("(the page's state cannot be read: ") + error.what() + ")";
     }
   }
 
-  ::testing::AssertionResult eventually(const std::string& expression, std::chrono::milliseconds bound = kPageTimeout) {
-    const DevToolsPage::Wait wait = page_->wait_for(expression, bound);
-    if (wait.met) return ::testing::AssertionSuccess();
-    return ::testing::AssertionFailure() << "the page never showed\n  " << expression << "\n(last value " << wait.last.dump()
-                                         << (wait.last_error.empty() ? "" : ", threw " + wait.last_error) << ")\nThe page:\n"
-                                         << state();
+  ::testing::AssertionResult eventually(const std::string& expression, std::chrono::milliseconds timeout = kPageTimeout) {
+    return view_->eventually(expression, timeout);
   }
 
-  json evaluate(const std::string& expression) { return page_->evaluate(expression); }
+  json evaluate(const std::string& expression) { return view_->evaluate(expression); }
 
-  void screenshot(const std::string& name) {
-    page_->save_screenshot(out_ / name);
-    std::printf("[ browser  ] screenshot: %s\n", (out_ / name).c_str());
-  }
+  void screenshot(const std::string& name) { view_->screenshot(name); }
 
   TestDirectory dir_{"legbench_bench_browser_"};
   fs::path chromium_;
@@ -163,8 +149,7 @@ class BenchBrowser : public ::testing::Test {
   std::string url_;
   std::unique_ptr<BackgroundProcess> service_;
   std::unique_ptr<ChildProcess> dashboard_;
-  std::unique_ptr<ChildProcess> chromium_process_;
-  std::unique_ptr<DevToolsPage> page_;  // before the processes in destruction
+  std::unique_ptr<DashboardPage> view_;  // before the processes in destruction
 };
 
 // Three drives, each pre-operational, in the panel of the one bench on the domain.
@@ -208,7 +193,7 @@ TEST_F(BenchBrowser, ThePanelShowsTheBenchItsDrivesAndItsQueueAndStaysReadOnly) 
   EXPECT_TRUE(eventually("[...document.querySelectorAll('#benches ol.queue li')].some((li) => "
                          "li.textContent.includes('ci-queued') && li.textContent.includes('acceptance_gait'))"));
   screenshot("bench-panel-running.png");
-  EXPECT_TRUE(page_->exceptions().empty()) << page_->log_text();
+  EXPECT_TRUE(view_->page().exceptions().empty()) << view_->page().log_text();
 
   queued.terminate();  // Ctrl-C: cancels its request
   EXPECT_TRUE(queued.wait_for_exit(60000ms).has_value()) << queued.err();
@@ -294,7 +279,7 @@ TEST_F(BenchBrowser, AnOperatorStartsALockstepRunFromThePageSeesItsVerdictAndCan
   const json stopped = evaluate(long_reply);
   EXPECT_EQ(stopped.value("exit_code", 0), 3) << stopped.dump();
   EXPECT_NE(stopped.value("verdict", "").substr(0, 4), "PASS") << stopped.dump();
-  EXPECT_TRUE(page_->exceptions().empty()) << page_->log_text();
+  EXPECT_TRUE(view_->page().exceptions().empty()) << view_->page().log_text();
 }
 
 }  // namespace

@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include <legbench/bench/commands/child_process.h>
+#include "tests/bench/dashboard/dashboard_page.h"
 #include "tests/support/headless_chromium.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
@@ -148,15 +149,15 @@ class Browser : public ::testing::Test {
   void TearDown() override {
     if (HasFailure()) print_what_the_page_showed();
     // Chromium closed by itself ends its helper processes; the ChildProcess's SIGTERM is the fallback.
-    if (page_) page_->close_browser();
+    if (view_ && view_->is_open()) view_->page().close_browser();
   }
 
   void print_what_the_page_showed() {
     std::string page = "(no page)";
-    if (page_) {
+    if (view_ && view_->is_open()) {
       try {
         page = state();
-        page_->save_screenshot(out_ / "failure.png");
+        view_->page().save_screenshot(out_ / "failure.png");
         std::printf("[ browser  ] the page when it failed: %s\n", (out_ / "failure.png").c_str());
       } catch (const std::exception& error) {
         page += std::string(" (") + error.what() + ")";
@@ -164,7 +165,7 @@ class Browser : public ::testing::Test {
     }
     std::printf("[ browser  ] what the page showed at the end:\n%s\nits log:\n%s"
                 "the dashboard's stderr (last lines):\n%sChromium's stderr (last lines):\n%s\n",
-                page.c_str(), page_ ? page_->log_text().c_str() : "  (no page)\n",
+                page.c_str(), view_ && view_->is_open() ? view_->page().log_text().c_str() : "  (no page)\n",
                 tail_of(out_ / "dashboard.err", 30).c_str(), tail_of(out_ / "chromium.err", 15).c_str());
     std::fflush(stdout);
   }
@@ -189,16 +190,8 @@ class Browser : public ::testing::Test {
 
   // Headless Chromium, attached over DevTools, on `url`.
   void open_page(const std::string& url) {
-    const fs::path profile = dir_.dir() / "chromium-profile";  // fresh: the test's directory is new
-    chromium_process_ = std::make_unique<ChildProcess>(
-        headless_chromium_argv({.chromium = chromium_, .user_data_dir = profile, .width = kWidth, .height = kHeight}),
-        out_ / "chromium.out", out_ / "chromium.err");
-    try {
-      page_ = std::make_unique<DevToolsPage>(profile, Viewport{kWidth, kHeight}, kStartTimeout);
-      page_->navigate(url);
-    } catch (const std::exception& error) {
-      FAIL() << error.what() << "\nChromium's stderr:\n" << tail_of(out_ / "chromium.err", 30);
-    }
+    view_ = std::make_unique<DashboardPage>(chromium_, out_, kPageState, Viewport{kWidth, kHeight});
+    ASSERT_NO_FATAL_FAILURE(view_->open(url, dir_.dir() / "chromium-profile", kStartTimeout));
   }
 
   // The page connected to the dashboard's feed.
@@ -209,34 +202,19 @@ class Browser : public ::testing::Test {
 
   std::string state() const {
     try {
-      return page_->evaluate(kPageState).get<std::string>();
+      return view_->page().evaluate(kPageState).get<std::string>();
     } catch (const std::exception& error) {
       return std::string("(the page's state cannot be read: ") + error.what() + ")";
     }
   }
 
-  // `expression` is true on the page within `timeout`; else what it was and what the page showed.
   ::testing::AssertionResult eventually(const std::string& expression, std::chrono::milliseconds timeout = kPageTimeout) {
-    const DevToolsPage::Wait wait = page_->wait_for(expression, timeout);
-    if (wait.met) return ::testing::AssertionSuccess();
-    auto failure = ::testing::AssertionFailure();
-    failure << "after " << wait.waited_s << " s the page still did not show\n  " << expression << "\n(last value "
-            << wait.last.dump() << ")";
-    if (!wait.last_error.empty()) failure << "\n(it threw: " << wait.last_error << ")";
-    return failure << "\nThe page:\n" << state();
+    return view_->eventually(expression, timeout);
   }
 
-  json evaluate(const std::string& expression) { return page_->evaluate(expression); }
+  json evaluate(const std::string& expression) { return view_->evaluate(expression); }
 
-  // Takes a screenshot into the test's output (and prints where).
-  fs::path screenshot(const std::string& name) {
-    const fs::path path = out_ / name;
-    page_->save_screenshot(path);
-    std::printf("[ browser  ] screenshot: %s\n", path.c_str());
-    RecordProperty(name, path.string());  // in the gtest XML report too
-    std::fflush(stdout);
-    return path;
-  }
+  fs::path screenshot(const std::string& name) { return view_->screenshot(name); }
 
   std::set<std::string> run_folders() const {
     std::set<std::string> folders;
@@ -315,8 +293,7 @@ class Browser : public ::testing::Test {
   int domain_ = 0;
   std::string url_;
   std::unique_ptr<ChildProcess> dashboard_;
-  std::unique_ptr<ChildProcess> chromium_process_;
-  std::unique_ptr<DevToolsPage> page_;  // before the processes in destruction
+  std::unique_ptr<DashboardPage> view_;  // before the processes in destruction
 };
 
 TEST_F(Browser, TheLivePageFollowsALockstepRun) {
@@ -329,7 +306,7 @@ TEST_F(Browser, TheLivePageFollowsALockstepRun) {
   std::future<FinishedRun> running = start_run("", "run");
   // (while it walks, a screenshot: not asserted, how much of a 6 s run a page sees is timing)
   while (running.wait_for(0s) != std::future_status::ready) {
-    if (page_->wait_for("document.querySelector('#phase').textContent === 'gait' && "
+    if (view_->page().wait_for("document.querySelector('#phase').textContent === 'gait' && "
                         "Number(document.querySelector('#chart-contact').dataset.points) > 100",
                         500ms)
             .met) {
@@ -351,7 +328,7 @@ TEST_F(Browser, TheLivePageFollowsALockstepRun) {
   // (drops are not asserted: a page on a loaded machine may lag, and the server is right to drop then)
   std::printf("[ browser  ] plot/status messages the server dropped for the page: %s\n",
               evaluate("window.legbench.drops").dump().c_str());
-  EXPECT_TRUE(page_->exceptions().empty()) << "the page threw:\n" << page_->log_text();
+  EXPECT_TRUE(view_->page().exceptions().empty()) << "the page threw:\n" << view_->page().log_text();
 
   // and, once the daemon has written the run's folder, lists it among the past runs
   EXPECT_TRUE(eventually(listed_verdict(run.folder.filename().string()) + " === " + js_string(shown_verdict(run.summary, "PASS") + " good")));
@@ -407,7 +384,7 @@ TEST_F(Browser, APastRunShowsItsPlotsAndFiles) {
       " const r = await fetch(a.href); return { status: r.status, type: r.headers.get('content-type'), text: await r.text() }; })()");
   EXPECT_EQ(report.value("status", 0), 200) << report.dump().substr(0, 500);
   EXPECT_EQ(report.value("text", ""), read_file(run.folder / "report.md"));
-  EXPECT_TRUE(page_->exceptions().empty()) << "the page threw:\n" << page_->log_text();
+  EXPECT_TRUE(view_->page().exceptions().empty()) << "the page threw:\n" << view_->page().log_text();
 
   screenshot("dashboard-past.png");
 
@@ -415,7 +392,7 @@ TEST_F(Browser, APastRunShowsItsPlotsAndFiles) {
   // of its own), shows its figures and verdict
   const std::size_t figures = run.summary.value("figures", json::array()).size();
   ASSERT_GT(figures, 0u) << "the run drew no figures (gnuplot?)";
-  page_->navigate(url_ + "runs/" + folder + "/report.html");
+  view_->page().navigate(url_ + "runs/" + folder + "/report.html");
   EXPECT_TRUE(eventually("document.images.length === " + std::to_string(figures) +
                          " && [...document.images].every((i) => i.complete && i.naturalWidth > 0)"));
   EXPECT_EQ(evaluate("document.querySelector('#verdict').textContent"), shown_verdict(run.summary, "PASS"));
@@ -454,7 +431,7 @@ TEST_F(Browser, AFaultIsShownInRed) {
   ASSERT_TRUE(stop.is_object()) << "the summary has no safe stop: " << run.summary.dump().substr(0, 2000);
   EXPECT_TRUE(eventually(listed_verdict(run.folder.filename().string()) + " === 'STOP " + stop.value("reason", "?") +
                          " bad'"));
-  EXPECT_TRUE(page_->exceptions().empty()) << "the page threw:\n" << page_->log_text();
+  EXPECT_TRUE(view_->page().exceptions().empty()) << "the page threw:\n" << view_->page().log_text();
 
   screenshot("dashboard-fault.png");
 }
@@ -483,7 +460,7 @@ TEST_F(Browser, ThePageSurvivesADaemonThatStopsAndANewRun) {
   EXPECT_TRUE(eventually(kAllChartsHavePoints));
   EXPECT_EQ(evaluate("window.legbench.runs.get(" + js_string(first.run_id()) + ").state"), "ended");
   EXPECT_TRUE(eventually("document.querySelectorAll('#live-runs li').length === 2"));
-  EXPECT_TRUE(page_->exceptions().empty()) << "the page threw:\n" << page_->log_text();
+  EXPECT_TRUE(view_->page().exceptions().empty()) << "the page threw:\n" << view_->page().log_text();
 
   screenshot("dashboard-second-run.png");
 }
@@ -532,7 +509,7 @@ TEST_F(Browser, TextFromARunFolderIsShownAsTextNeverAsMarkup) {
       ".map((e) => e.outerHTML)");
   EXPECT_TRUE(elements.empty()) << "elements made of the run's text: " << elements.dump();
   EXPECT_TRUE(evaluate("window.injected === undefined").get<bool>()) << evaluate("String(window.injected)").dump();
-  EXPECT_TRUE(page_->exceptions().empty()) << "the page threw:\n" << page_->log_text();
+  EXPECT_TRUE(view_->page().exceptions().empty()) << "the page threw:\n" << view_->page().log_text();
 }
 
 TEST_F(Browser, TheHtmlReportOpensOfflineAndShowsItsFigures) {
@@ -546,10 +523,10 @@ TEST_F(Browser, TheHtmlReportOpensOfflineAndShowsItsFigures) {
   fs::copy_file(run.folder / "report.html", alone / "report.html");
 
   ASSERT_NO_FATAL_FAILURE(open_page("about:blank"));
-  page_->command("Network.enable");
-  page_->command("Network.emulateNetworkConditions",
+  view_->page().command("Network.enable");
+  view_->page().command("Network.emulateNetworkConditions",
                  {{"offline", true}, {"latency", 0}, {"downloadThroughput", -1}, {"uploadThroughput", -1}});
-  page_->navigate("file://" + alone.string() + "/report.html");
+  view_->page().navigate("file://" + alone.string() + "/report.html");
 
   const std::size_t figures = run.summary.value("figures", json::array()).size();
   ASSERT_GT(figures, 0u) << "the run drew no figures (gnuplot?)";
@@ -564,7 +541,7 @@ TEST_F(Browser, TheHtmlReportOpensOfflineAndShowsItsFigures) {
   EXPECT_GT(passed, 0u);
   EXPECT_EQ(evaluate("document.querySelectorAll('#checks tr.passed').length"), passed);
   EXPECT_EQ(evaluate("document.querySelectorAll('#checks tr.not-judged').length"), not_judged);
-  EXPECT_TRUE(page_->exceptions().empty()) << page_->log_text();
+  EXPECT_TRUE(view_->page().exceptions().empty()) << view_->page().log_text();
   screenshot("report-offline.png");
 }
 

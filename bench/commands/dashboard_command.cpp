@@ -23,6 +23,7 @@
 #include <legbench/bench/dashboard/bench_feed.h>
 #include <legbench/bench/dashboard/dashboard_server.h>
 #include <legbench/bench/dashboard/dds_feed.h>
+#include <legbench/bench/service/arm_socket.h>
 #include <legbench/bench/telemetry/cyclone_config.h>
 
 namespace legbench::commands {
@@ -38,6 +39,7 @@ struct DashboardCommandOptions {
   std::string runs = "runs";
   std::string token;
   std::string operator_token;
+  std::string arm_socket;       // the bench service's, on this host: the page's Arm button
   std::string scenarios;
   std::string web;
   std::string chart_js;
@@ -138,7 +140,10 @@ int run_dashboard(const DashboardCommandOptions& options) {
   server->set_actions({.submit = [writer](const service::RunRequestMessage& request,
                                           std::string* error) { return writer->submit(request, error); },
                        .cancel = [writer](const service::RunCancelMessage& cancel,
-                                          std::string* error) { return writer->cancel(cancel, error); }});
+                                          std::string* error) { return writer->cancel(cancel, error); },
+                       .arm = options.arm_socket.empty()
+                                  ? std::function<std::string(const std::string&)>{}
+                                  : [socket = options.arm_socket](const std::string& id) { return service::request_arm(socket, id); }});
 
   const std::string host = options.bind == "0.0.0.0" ? "127.0.0.1" : options.bind;
   const std::string url = "http://" + host + ":" + std::to_string(server->port()) + "/" +
@@ -184,6 +189,10 @@ void register_dashboard_command(CLI::App& app, CommandContext& context) {
   command->add_option("--runs", options->runs, "The run folders to list as past runs")->type_name("DIR")->capture_default_str();
   command->add_option("--token", options->token,
                       "Ask every request for this token (?token=... or \"Authorization: Bearer ...\"), else 401");
+  command->add_option("--arm-socket", options->arm_socket,
+                      "With --operator-token, on the bench host: the bench service's arm socket, for the page's Arm button "
+                      "(legbench serve --arm-socket)")
+      ->type_name("PATH");
   command->add_option("--operator-token", options->operator_token,
                       "Allow the operator's actions (Run, Cancel, Arm) to requests carrying this token in the header "
                       "X-Legbench-Operator (the page takes it from #operator=... in its address); it must differ "

@@ -981,7 +981,7 @@ Response DashboardServer::Impl::operator_action(const http::request<http::string
         if (is_scenario_name(name)) scenarios.push_back(name);
       }
     }
-    return reply(http::status::ok, {{"scenarios", scenarios}, {"arm", false}, {"requester", "dashboard:" + client}});
+    return reply(http::status::ok, {{"scenarios", scenarios}, {"arm", static_cast<bool>(actions_.arm)}, {"requester", "dashboard:" + client}});
   }
   if (!view(request[http::field::content_type]).starts_with("application/json")) {
     return refuse(http::status::unsupported_media_type, "an action's body is application/json");
@@ -1019,8 +1019,13 @@ Response DashboardServer::Impl::operator_action(const http::request<http::string
   if (const auto* refusal = std::get_if<ActionRefusal>(&parsed)) return refuse(http::status::bad_request, refusal->reason);
   const std::string& request_id = std::get<RequestIdForm>(parsed).request_id;
   if (path == "/api/arm") {
-    // The service has no operator arming yet (a request would wait in "armed?" until armed).
-    return refuse(http::status::not_implemented, "arming is not available on this bench");
+    // Arming is local to the bench host: only a dashboard started there with the service's arm socket
+    // (and allowed to open it) can.
+    if (!actions_.arm) return refuse(http::status::not_implemented, "arming is not available on this bench");
+    const std::string refused = actions_.arm(request_id);
+    if (!refused.empty()) return refuse(http::status::conflict, "not armed: " + refused);
+    spdlog::info("dashboard: {} armed request {}", "dashboard:" + client, request_id);
+    return reply(http::status::ok, {{"request", request_id}, {"armed", true}});
   }
   const service::RunCancelMessage cancel{request_id, "dashboard:" + client};
   std::string error = "the dashboard has no connection to the benches";

@@ -14,7 +14,8 @@
 //   GET /api/operator          operator only: the scenarios a run may be started with, whether arming is there
 //   POST /api/run              operator only: {"scenario", "lockstep", "cycles"} -> a RunRequest (202)
 //   POST /api/cancel           operator only: {"request"} -> a RunCancel (202)
-//   POST /api/arm              operator only: {"request"} -> 501 until the service has operator arming
+//   POST /api/arm              operator only: {"request"} -> armed through the bench's arm socket
+//                              (--arm-socket); 501 when the dashboard has none
 //   WS  /ws                    the page's live feed (live_runs.h and bench_json.h messages, plus
 //                              {"type":"hello"} first and {"type":"client", "drops", "queued"} each second)
 //   WS  any path, subprotocol foxglove.websocket.v1: Foxglove Studio / Lichtblick (foxglove_protocol.h)
@@ -55,6 +56,8 @@ std::filesystem::path default_scenarios_dir();
 struct BenchActions {
   std::function<bool(const service::RunRequestMessage&, std::string*)> submit;
   std::function<bool(const service::RunCancelMessage&, std::string*)> cancel;
+  // The bench host's arm socket (bench/service/arm_socket.h): "" armed, else why not; empty: no arming here.
+  std::function<std::string(const std::string& request_id)> arm;
 };
 
 struct DashboardOptions {

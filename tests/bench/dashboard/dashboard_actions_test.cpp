@@ -187,5 +187,39 @@ TEST(DashboardActions, ARestartedServiceIsNotHandedAFinishedRequestAgain) {
   EXPECT_NE(second->err().find(" from "), std::string::npos) << second->err();  // it took the probe
 }
 
+// The Arm button's route on the bench host: the dashboard given the service's arm socket arms a run
+// that waits for an operator (`serve --require-arm`), and the run then happens.
+TEST(DashboardActions, AnOperatorArmsARequestedRunThroughTheServicesArmSocket) {
+  const TestDirectory dir("dashboard_arm_");
+  const std::uint32_t domain = process_test_domain();
+  const std::string socket = (dir.dir() / "arm.sock").string();
+  BackgroundProcess service(shell_quote(LEGBENCH_CLI) + " serve --require-arm --arm-socket " + shell_quote(socket) +
+                                " --domain " + std::to_string(domain) + " --out " + shell_quote((dir.dir() / "runs").string()),
+                            dir.dir(), "serve");
+  ASSERT_TRUE(service.wait_for_output("bench idle", 120000ms)) << service.err();
+  std::vector<std::string> argv{LEGBENCH_CLI, "dashboard", "--domain", std::to_string(domain), "--port", "0",
+                                "--port-file", (dir.dir() / "port").string(), "--operator-token", "act",
+                                "--arm-socket", socket};
+  commands::ChildProcess dashboard(argv, dir.dir() / "dashboard.out", dir.dir() / "dashboard.err");
+  const auto bound = std::chrono::steady_clock::now() + 60s;
+  while (read_file(dir.dir() / "port").empty() && std::chrono::steady_clock::now() < bound) std::this_thread::sleep_for(50ms);
+  ASSERT_FALSE(read_file(dir.dir() / "port").empty()) << read_file(dir.dir() / "dashboard.err");
+  const auto port = static_cast<std::uint16_t>(std::stoi(read_file(dir.dir() / "port")));
+
+  const HttpReply sent = http_post("127.0.0.1", port, "/api/run", kRun, kOperator);
+  ASSERT_EQ(sent.status, 202) << sent.body;
+  const std::string request = json::parse(sent.body)["request"].get<std::string>();
+  ASSERT_TRUE(service.wait_for_output("request " + request + ": accepted", 60000ms)) << service.err();
+  EXPECT_FALSE(service.wait_for_output("request " + request + ": started", 1000ms));  // waits for its arm
+
+  const HttpReply unknown = http_post("127.0.0.1", port, "/api/arm", R"({"request": "no-such-request"})", kOperator);
+  EXPECT_EQ(unknown.status, 409) << unknown.body;
+  const HttpReply armed = http_post("127.0.0.1", port, "/api/arm", json{{"request", request}}.dump(), kOperator);
+  EXPECT_EQ(armed.status, 200) << armed.body;
+  EXPECT_TRUE(service.wait_for_output("request " + request + ": finished", 240000ms)) << service.err();
+  service.terminate();
+  EXPECT_EQ(service.wait_for_exit(60000ms), 0);
+}
+
 }  // namespace
 }  // namespace legbench::test

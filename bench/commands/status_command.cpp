@@ -33,8 +33,10 @@ std::string number_or_dash(double value, const char* format) {
 void print(const service::BenchStatusMessage& s) {
   std::printf("bench %s: %s%s%s\n", s.bench.c_str(), s.state.c_str(), s.run_id.empty() ? "" : (" " + s.run_id).c_str(),
               s.detail.empty() ? "" : (" (" + s.detail + ")").c_str());
-  std::printf("  bus %s, %s, load %.1f %%%s; runs done %llu\n", s.bus.c_str(), s.bus_state.empty() ? "-" : s.bus_state.c_str(),
-              100.0 * s.bus_load, s.insecure ? ", INSECURE (no DDS Security)" : "",
+  const std::string counters = s.tx_error_count < 0 ? std::string("TEC/REC not reported")
+                                                     : fmt::format("TEC {} REC {}", s.tx_error_count, s.rx_error_count);
+  std::printf("  bus %s, %s, %s, load %.1f %%%s; runs done %llu\n", s.bus.c_str(), s.bus_state.empty() ? "-" : s.bus_state.c_str(),
+              counters.c_str(), 100.0 * s.bus_load, s.insecure ? ", INSECURE (no DDS Security)" : "",
               static_cast<unsigned long long>(s.runs_done));
   std::printf("  %-9s %4s %-16s %-22s %9s %10s  %s\n", "drive", "node", "NMT", "CiA 402", "temp degC", "heartbeat", "last EMCY");
   for (const service::DriveWatchState& d : s.drives) {

@@ -244,6 +244,8 @@ class Service {
       s.drives = drives_;
       s.bus_state = bus_state_;
       s.bus_load = bus_load_;
+      s.tx_error_count = tx_error_count_;
+      s.rx_error_count = rx_error_count_;
       for (const Pending& p : queue_) {
         s.queue.push_back({p.request.request_id, p.request.requester, p.request.scenario_name, queue_state(p)});
       }
@@ -313,8 +315,14 @@ class Service {
       }
     }
     drives_ = drives;
+    if (bus_state_ != watch_->bus_state() || tx_error_count_ != watch_->tx_error_count() ||
+        rx_error_count_ != watch_->rx_error_count()) {
+      ++version_;
+    }
     bus_state_ = watch_->bus_state();
     bus_load_ = watch_->bus_load();
+    tx_error_count_ = watch_->tx_error_count();
+    rx_error_count_ = watch_->rx_error_count();
     if (!watch_ready_ && watch_->all_seen()) {
       watch_ready_ = true;
       ++version_;
@@ -500,6 +508,8 @@ class Service {
   std::array<DriveWatchState, 3> drives_{};
   std::string bus_state_;
   double bus_load_ = 0.0;
+  int tx_error_count_ = -1;
+  int rx_error_count_ = -1;
   bool watch_ready_ = false;
   bool stopping_ = false;
   std::uint64_t runs_done_ = 0;

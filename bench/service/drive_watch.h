@@ -40,6 +40,9 @@ class DriveWatch {
   std::array<DriveWatchState, 3> drives() const;
   std::string bus_state() const;
   double bus_load() const { return bus_load_; }  // 0..1, over the last second
+  // TEC and REC as the bus's error frames last reported them; -1: none reported yet.
+  int tx_error_count() const { return bus_->tx_error_count() ? *bus_->tx_error_count() : -1; }
+  int rx_error_count() const { return bus_->rx_error_count() ? *bus_->rx_error_count() : -1; }
   bool all_seen() const;
   // A drive whose statusword says Fault (or fault reaction); empty: none. "knee: Fault (EMCY 0x8611 ...)"
   std::string fault() const;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include <legbench/drivers/can/bus.h>
 
@@ -28,11 +29,17 @@ class ObservedBus final : public can::Bus {
   std::chrono::steady_clock::time_point last_heartbeat(unsigned node) const { return heartbeat_.at(node); }
   // Bits on the bus so far (both ways, with the frames' overhead).
   std::uint64_t bits() const { return bits_; }
+  // The controller's transmit / receive error counters (TEC, REC) as the last error frame that carried
+  // them said (class cnt, data[6..7]); none until one has.
+  std::optional<std::uint8_t> tx_error_count() const { return tx_errors_; }
+  std::optional<std::uint8_t> rx_error_count() const { return rx_errors_; }
 
  private:
   std::unique_ptr<can::Bus> bus_;
   std::array<std::chrono::steady_clock::time_point, 128> heartbeat_{};
   std::uint64_t bits_ = 0;
+  std::optional<std::uint8_t> tx_errors_;
+  std::optional<std::uint8_t> rx_errors_;
 };
 
 }  // namespace legbench::service

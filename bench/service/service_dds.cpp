@@ -209,6 +209,8 @@ bool ServiceDds::write(const BenchStatusMessage& s) {
   msg.bus = writable(s.bus);
   msg.bus_state = writable(s.bus_state);
   msg.bus_load = s.bus_load;
+  msg.tx_error_count = s.tx_error_count;
+  msg.rx_error_count = s.rx_error_count;
   for (std::size_t j = 0; j < s.drives.size(); ++j) {
     const DriveWatchState& d = s.drives[j];
     msg.drives[j] = {writable(d.joint), d.node, d.seen, writable(d.nmt_state), writable(d.cia402_state),
@@ -310,6 +312,8 @@ std::vector<BenchStatusMessage> ServiceDds::take_status() {
     s.bus = text(m.bus, 1024);
     s.bus_state = text(m.bus_state, 64);
     s.bus_load = m.bus_load;
+    s.tx_error_count = m.tx_error_count;
+    s.rx_error_count = m.rx_error_count;
     for (std::size_t j = 0; j < s.drives.size(); ++j) {
       const legbench_msg_DriveWatch& d = m.drives[j];
       s.drives[j] = {text(d.joint, 64), d.node, d.seen, text(d.nmt_state, 64), text(d.cia402_state, 64),

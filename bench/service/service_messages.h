@@ -69,6 +69,8 @@ struct BenchStatusMessage {
   std::string bus;
   std::string bus_state;
   double bus_load = 0.0;
+  std::int32_t tx_error_count = -1;  // -1: no error frame has said
+  std::int32_t rx_error_count = -1;
   std::array<DriveWatchState, 3> drives{};
   std::vector<QueuedRequestState> queue;
   std::int64_t wall_time_ns = 0;

@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <legbench/drivers/can/hub_control.h>
 #include "tests/support/background_process.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_directory.h"
@@ -298,6 +299,40 @@ TEST(BenchService, ARequestedRunWaitsUntilAnOperatorArmsIt) {
   EXPECT_NE(service.err().find("armed by"), std::string::npos) << service.err();
   service.terminate();
   EXPECT_EQ(service.wait_for_exit(60000ms), 0);
+}
+
+// Between runs on a bus of its own (a `legbench bus serve` hub with `legbench emulate` on it), the watch
+// reports the bus's state and its controller's error counters as error frames tell them.
+TEST(BenchService, ShowsTheBussErrorStateAndCountersBetweenRuns) {
+  const test::TestDirectory dir("service_bus_errors_");
+  const std::string socket = "/tmp/lb-svcerr-" + std::to_string(::getpid()) + ".sock";
+  const std::string bus = "virtual:" + socket;
+  BackgroundProcess hub(cli() + " bus serve " + shell_quote(bus) + " --quiet", dir.dir(), "hub");
+  for (int i = 0; i < 400 && !fs::exists(socket); ++i) std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(fs::exists(socket)) << hub.err();
+  BackgroundProcess drives(cli() + " emulate --bus " + shell_quote(bus), dir.dir(), "emulate");
+  ASSERT_TRUE(drives.wait_for_output("emulating knee", 60000ms)) << drives.err();
+  const std::uint32_t domain = test::process_test_domain();
+  BackgroundProcess service(cli() + " serve --bus " + shell_quote(bus) + " --domain " + std::to_string(domain) + " --out " +
+                                shell_quote((dir.dir() / "runs").string()),
+                            dir.dir(), "serve");
+  ASSERT_TRUE(service.wait_for_output("bench idle", 60000ms)) << service.err();
+  const std::string status_command = cli() + " status --domain " + std::to_string(domain);
+  const CliRun before = test::run_command(status_command, dir.dir());
+  EXPECT_NE(before.out.find("error-active, TEC/REC not reported"), std::string::npos) << before.out;
+
+  can::HubControl control(can::control_socket_path(socket));
+  ASSERT_EQ(control.command("error-frame class=cnt tx-errors=130 rx-errors=7"), "ok");
+  std::string shown;
+  for (int i = 0; i < 100 && shown.find("TEC 130 REC 7") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(100ms);
+    shown = test::run_command(status_command, dir.dir()).out;
+  }
+  EXPECT_NE(shown.find("error-passive, TEC 130 REC 7"), std::string::npos) << shown;
+  service.terminate();
+  EXPECT_EQ(service.wait_for_exit(60000ms), 0);
+  drives.terminate();
+  hub.terminate();
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ TEST(ActionRequests, ARunFormNamesAScenarioAndItsOptions) {
 
 TEST(ActionRequests, AScenarioIsAPlainNameNeverAPath) {
   EXPECT_TRUE(is_scenario_name("acceptance_gait.yaml"));
-  for (const char* name : {"../acceptance_gait.yaml", "/etc/passwd", "/work/scenarios/x.yaml", "a/b.yaml", ".hidden.yaml",
+  for (const char* name : {"../acceptance_gait.yaml", "/etc/passwd", "/srv/scenarios/x.yaml", "a/b.yaml", ".hidden.yaml",
                            "..yaml", ".yaml", "x.yml", "x.yaml\n", "x y.yaml", "x\\y.yaml", "", "x.yaml/"}) {
     EXPECT_FALSE(is_scenario_name(name)) << name;
     EXPECT_NE(refusal_of(R"({"scenario": )" + nlohmann::json(name).dump() + "}"), "") << name;

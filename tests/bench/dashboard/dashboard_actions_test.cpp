@@ -28,11 +28,12 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 using Headers = std::vector<std::pair<std::string, std::string>>;
 
-// `legbench dashboard` with `extra` options on a domain of its own; its port once it listens.
+// `legbench dashboard` with `extra` options on a domain of its own (or a service's); its port once it listens.
 class Dashboard {
  public:
-  Dashboard(const fs::path& dir, const std::vector<std::string>& extra) : dir_(dir) {
-    std::vector<std::string> argv{LEGBENCH_CLI, "dashboard", "--domain", std::to_string(process_test_domain()), "--port", "0",
+  Dashboard(const fs::path& dir, const std::vector<std::string>& extra, std::uint32_t domain = process_test_domain())
+      : dir_(dir) {
+    std::vector<std::string> argv{LEGBENCH_CLI, "dashboard", "--domain", std::to_string(domain), "--port", "0",
                                   "--port-file", (dir / "port").string(), "--runs", dir.string()};
     argv.insert(argv.end(), extra.begin(), extra.end());
     child_ = std::make_unique<commands::ChildProcess>(argv, dir / "dashboard.out", dir / "dashboard.err");
@@ -145,13 +146,9 @@ TEST(DashboardActions, ARestartedServiceIsNotHandedAFinishedRequestAgain) {
   };
   auto first = serve("first");
   ASSERT_TRUE(first->wait_for_output("bench idle", 120000ms)) << first->err();
-  std::vector<std::string> argv{LEGBENCH_CLI, "dashboard", "--domain", std::to_string(domain), "--port", "0",
-                                "--port-file", (dir.dir() / "port").string(), "--operator-token", "act"};
-  commands::ChildProcess dashboard(argv, dir.dir() / "dashboard.out", dir.dir() / "dashboard.err");
-  const auto bound = std::chrono::steady_clock::now() + 60s;
-  while (read_file(dir.dir() / "port").empty() && std::chrono::steady_clock::now() < bound) std::this_thread::sleep_for(50ms);
-  ASSERT_FALSE(read_file(dir.dir() / "port").empty()) << read_file(dir.dir() / "dashboard.err");
-  const auto port = static_cast<std::uint16_t>(std::stoi(read_file(dir.dir() / "port")));
+  Dashboard dashboard(dir.dir(), {"--operator-token", "act"}, domain);
+  const std::uint16_t port = dashboard.port();
+  ASSERT_NE(port, 0) << dashboard.err();
 
   // Given a request from the dashboard that ran to its end, and whose end the dashboard has heard
   const HttpReply sent = http_post("127.0.0.1", port, "/api/run", kRun, kOperator);
@@ -197,14 +194,9 @@ TEST(DashboardActions, AnOperatorArmsARequestedRunThroughTheServicesArmSocket) {
                                 " --domain " + std::to_string(domain) + " --out " + shell_quote((dir.dir() / "runs").string()),
                             dir.dir(), "serve");
   ASSERT_TRUE(service.wait_for_output("bench idle", 120000ms)) << service.err();
-  std::vector<std::string> argv{LEGBENCH_CLI, "dashboard", "--domain", std::to_string(domain), "--port", "0",
-                                "--port-file", (dir.dir() / "port").string(), "--operator-token", "act",
-                                "--arm-socket", socket};
-  commands::ChildProcess dashboard(argv, dir.dir() / "dashboard.out", dir.dir() / "dashboard.err");
-  const auto bound = std::chrono::steady_clock::now() + 60s;
-  while (read_file(dir.dir() / "port").empty() && std::chrono::steady_clock::now() < bound) std::this_thread::sleep_for(50ms);
-  ASSERT_FALSE(read_file(dir.dir() / "port").empty()) << read_file(dir.dir() / "dashboard.err");
-  const auto port = static_cast<std::uint16_t>(std::stoi(read_file(dir.dir() / "port")));
+  Dashboard dashboard(dir.dir(), {"--operator-token", "act", "--arm-socket", socket}, domain);
+  const std::uint16_t port = dashboard.port();
+  ASSERT_NE(port, 0) << dashboard.err();
 
   const HttpReply sent = http_post("127.0.0.1", port, "/api/run", kRun, kOperator);
   ASSERT_EQ(sent.status, 202) << sent.body;
